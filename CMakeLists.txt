@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(prehend VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PREHEND_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(PREHEND_BUILD_TESTS "Build the test suite" ON)
+option(PREHEND_BUILD_BENCH "Build the benchmarks" ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+if(PREHEND_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(assimp REQUIRED)
+find_package(OpenCASCADE REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+
+# Warnings for our own code; third-party headers come in as SYSTEM includes.
+set(PREHEND_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wno-unused-parameter)
+
+# One static library per module; dependencies point one way (docs/architecture.md).
+function(prehend_module name)
+  file(GLOB_RECURSE _src CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(prehend_${name} STATIC ${_src})
+  add_library(prehend::${name} ALIAS prehend_${name})
+  target_include_directories(prehend_${name} PUBLIC ${CMAKE_SOURCE_DIR}/include)
+  target_compile_options(prehend_${name} PRIVATE ${PREHEND_WARNINGS})
+endfunction()
+
+prehend_module(geometry)
+target_include_directories(prehend_geometry SYSTEM PUBLIC ${NANOFLANN_INCLUDE_DIR})
+target_link_libraries(prehend_geometry PUBLIC Eigen3::Eigen Threads::Threads)
+
+prehend_module(io)
+target_include_directories(prehend_io SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+# Open CASCADE headers use std::iterator (deprecated in C++17): silence it here only.
+target_compile_options(prehend_io PRIVATE -Wno-deprecated-declarations)
+target_link_libraries(prehend_io
+  PUBLIC prehend::geometry
+  PRIVATE assimp::assimp TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo
+          TKMesh TKShHealing TKXSBase TKSTEP TKSTEPBase TKSTEPAttr TKSTEP209 TKIGES TKBO TKPrim)
+
+file(GLOB_RECURSE PREHEND_CLI_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(prehend ${PREHEND_CLI_SRC})
+target_compile_options(prehend PRIVATE ${PREHEND_WARNINGS})
+target_link_libraries(prehend PRIVATE prehend::io prehend::geometry nlohmann_json::nlohmann_json CLI11::CLI11)
+
+if(PREHEND_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PREHEND_BUILD_BENCH AND NOT PREHEND_SANITIZE)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,43 @@
+// Prehend's error policy (docs/errors.md):
+// - bad input from outside (files, command-line values, HTTP) throws InputError with a message a
+//   user can act on; the command line turns it into one stderr line and exit code 2;
+// - internal invariants use assert;
+// - checks that must stay on in release builds use PREHEND_CHECK, which throws InternalError
+//   with file and line (exit code 1 on the command line).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace prehend {
+
+/// Input that cannot be used: a malformed file, a bad option value. `source` names the file or
+/// option, `what()` is "source: problem".
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string source, const std::string& problem)
+      : std::runtime_error(source.empty() ? problem : source + ": " + problem),
+        source_(std::move(source)),
+        problem_(problem) {}
+  const std::string& source() const noexcept { return source_; }
+  const std::string& problem() const noexcept { return problem_; }
+
+ private:
+  std::string source_;
+  std::string problem_;
+};
+
+/// A broken invariant that must be checked in release builds too.
+class InternalError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+}  // namespace prehend
+
+#define PREHEND_CHECK(cond, msg)                                                           \
+  do {                                                                                     \
+    if (!(cond))                                                                           \
+      throw ::prehend::InternalError(std::string(__FILE__) + ":" + std::to_string(__LINE__) + \
+                                     ": check failed: " #cond ": " + (msg));               \
+  } while (0)
