@@ -1,0 +1,41 @@
+#include "model_options.h"
+
+#include "prehend/error.h"
+#include "prehend/io/units.h"
+
+#include <cmath>
+
+namespace prehend::cli {
+
+void add_model_options(CLI::App& command, ModelArgs& args) {
+  command.add_option("MODEL", args.path, "model file: STEP, IGES, BRep, STL, OBJ, PLY, OFF, glTF, PCD, XYZ")
+      ->required();
+  command.add_option("--unit", args.unit,
+                     "length unit of files that carry none (m, cm, mm, in, ft); STEP and IGES carry theirs");
+  command.add_option("--up", args.up, "the model's up axis: x, -x, y, z, ... or a,b,c")
+      ->capture_default_str();
+  command.add_option("--front", args.front, "the model's front axis (faces the person)")
+      ->capture_default_str();
+  command.add_option("--deflection", args.deflection_rel,
+                     "CAD tessellation: chordal deflection relative to the bounding-box diagonal")
+      ->capture_default_str();
+}
+
+io::ReadOptions read_options(const ModelArgs& args) {
+  io::ReadOptions options;
+  if (args.unit) {
+    io::metres_per_unit(*args.unit, "--unit");  // validates
+    options.unit = io::canonical_unit_name(*args.unit, "--unit");
+  }
+  if (!(std::isfinite(args.deflection_rel) && args.deflection_rel > 0.0 && args.deflection_rel <= 0.1))
+    throw InputError("--deflection", "must be a number in (0, 0.1]");
+  options.deflection_rel = args.deflection_rel;
+  return options;
+}
+
+geometry::Frame frame(const ModelArgs& args) {
+  return geometry::make_frame(geometry::parse_axis(args.up, "--up"),
+                              geometry::parse_axis(args.front, "--front"));
+}
+
+}  // namespace prehend::cli

@@ -1,0 +1,31 @@
+// Options every command that reads a model shares: the file, its unit, its up and front axes,
+// the CAD tessellation.
+#pragma once
+
+#include "prehend/geometry/frame.h"
+#include "prehend/io/read_model.h"
+
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+
+namespace prehend::cli {
+
+struct ModelArgs {
+  std::string path;
+  std::optional<std::string> unit;
+  std::string up = "+y";
+  std::string front = "+z";
+  double deflection_rel = 1e-3;
+};
+
+/// Adds MODEL (positional, required) and --unit, --up, --front, --deflection to `command`.
+void add_model_options(CLI::App& command, ModelArgs& args);
+
+/// The io options the arguments ask for; throws InputError for a bad unit.
+io::ReadOptions read_options(const ModelArgs& args);
+/// The frame --up and --front describe; throws InputError naming the option.
+geometry::Frame frame(const ModelArgs& args);
+
+}  // namespace prehend::cli
