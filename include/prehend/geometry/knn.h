@@ -17,7 +17,8 @@ struct Neighbor {
 
 class PointKdTree {
  public:
-  /// Builds over `points`; the tree keeps its own copy.
+  /// Builds over `points`; the tree keeps its own copy. A moved-from tree may only be destroyed
+  /// or assigned to.
   explicit PointKdTree(std::vector<Vec3> points);
   ~PointKdTree();
   PointKdTree(PointKdTree&&) noexcept;

@@ -12,11 +12,12 @@
 namespace prehend::geometry {
 
 using Vec3 = Eigen::Vector3d;
-using Triangle = std::array<std::int32_t, 3>;  // vertex indices, counter-clockwise seen from outside
+/// Vertex indices, counter-clockwise seen from outside.
+using Triangle = std::array<std::int32_t, 3>;
 
 /// An indexed triangle mesh. Positions in metres unless a function says otherwise.
 struct TriangleMesh {
-  std::vector<Vec3> vertices;      // #V positions
+  std::vector<Vec3> vertices;       // #V positions
   std::vector<Triangle> triangles;  // #F vertex index triples
 
   std::size_t num_vertices() const { return vertices.size(); }
