@@ -1,0 +1,86 @@
+#include "schema.h"
+
+#include "prehend/data/grasp_database.h"
+
+namespace prehend::data {
+namespace {
+
+#define PREHEND_NOW "(strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))"
+
+// Version 1: seed 000's database: models, annotators, two-hand labels.
+const char* const kV1 = R"sql(
+CREATE TABLE models (
+  id             INTEGER PRIMARY KEY,
+  name           TEXT NOT NULL UNIQUE CHECK (length(name) BETWEEN 1 AND 256),
+  file           TEXT NOT NULL,
+  content_sha256 TEXT NOT NULL CHECK (length(content_sha256) = 64),
+  transform      TEXT NOT NULL CHECK (json_valid(transform) AND json_array_length(transform) = 16),
+  unit           TEXT NOT NULL,
+  family         TEXT NOT NULL DEFAULT '',
+  synthetic      INTEGER NOT NULL CHECK (synthetic IN (0, 1)),
+  centroid_x     REAL NOT NULL,
+  centroid_y     REAL NOT NULL,
+  centroid_z     REAL NOT NULL,
+  size_m         REAL NOT NULL CHECK (size_m > 0),
+  added_at       TEXT NOT NULL DEFAULT )sql" PREHEND_NOW R"sql(
+);
+CREATE INDEX models_by_hash ON models (content_sha256);
+
+CREATE TABLE annotators (
+  id         INTEGER PRIMARY KEY,
+  handle     TEXT NOT NULL UNIQUE CHECK (length(handle) BETWEEN 1 AND 64),
+  careless   INTEGER CHECK (careless IN (0, 1)),
+  created_at TEXT NOT NULL DEFAULT )sql" PREHEND_NOW R"sql(
+);
+
+CREATE TABLE grasps (
+  id             INTEGER PRIMARY KEY,
+  model_id       INTEGER NOT NULL REFERENCES models (id),
+  annotator_id   INTEGER NOT NULL REFERENCES annotators (id),
+  right_x REAL NOT NULL, right_y REAL NOT NULL, right_z REAL NOT NULL,
+  right_nx REAL NOT NULL, right_ny REAL NOT NULL, right_nz REAL NOT NULL,
+  left_x REAL NOT NULL, left_y REAL NOT NULL, left_z REAL NOT NULL,
+  left_nx REAL NOT NULL, left_ny REAL NOT NULL, left_nz REAL NOT NULL,
+  label          INTEGER NOT NULL CHECK (label IN (0, 1)),
+  seconds        REAL NOT NULL CHECK (seconds >= 0),
+  created_at     TEXT NOT NULL DEFAULT )sql" PREHEND_NOW R"sql(,
+  source         TEXT NOT NULL CHECK (source IN ('web', 'synthetic', 'import')),
+  request_id     TEXT CHECK (request_id IS NULL OR length(request_id) BETWEEN 1 AND 128),
+  diligence_flag INTEGER NOT NULL DEFAULT 0 CHECK (diligence_flag IN (0, 1)),
+  UNIQUE (annotator_id, request_id)
+);
+CREATE INDEX grasps_by_model ON grasps (model_id);
+CREATE INDEX grasps_by_annotator ON grasps (annotator_id);
+)sql";
+
+// Version 2: seed 001's graspable-region labels and the draw counts of the balanced draw.
+const char* const kV2 = R"sql(
+CREATE TABLE region_labels (
+  id           INTEGER PRIMARY KEY,
+  model_id     INTEGER NOT NULL REFERENCES models (id),
+  annotator_id INTEGER NOT NULL REFERENCES annotators (id),
+  x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL,
+  graspable    INTEGER NOT NULL CHECK (graspable IN (0, 1)),
+  seconds      REAL NOT NULL CHECK (seconds >= 0),
+  created_at   TEXT NOT NULL DEFAULT )sql" PREHEND_NOW R"sql(
+);
+CREATE INDEX region_labels_by_model ON region_labels (model_id);
+
+CREATE TABLE draws (
+  model_id      INTEGER PRIMARY KEY REFERENCES models (id),
+  drawn         INTEGER NOT NULL DEFAULT 0 CHECK (drawn >= 0),
+  last_drawn_at TEXT
+);
+)sql";
+
+#undef PREHEND_NOW
+
+}  // namespace
+
+const std::vector<std::string>& migrations() {
+  static const std::vector<std::string> all = {kV1, kV2};
+  static_assert(kSchemaVersion == 2, "add the migration for the new version here");
+  return all;
+}
+
+}  // namespace prehend::data
