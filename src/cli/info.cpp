@@ -21,8 +21,8 @@ struct InfoArgs {
   bool json = false;
 };
 
-nlohmann::json describe(const io::Model& model, const geometry::Frame& frame) {
-  using nlohmann::json;
+nlohmann::ordered_json describe(const io::Model& model, const geometry::Frame& frame) {
+  using json = nlohmann::ordered_json;
   json out;
   out["model"] = model.path;
   out["format"] = model.format;
@@ -84,14 +84,14 @@ nlohmann::json describe(const io::Model& model, const geometry::Frame& frame) {
   return out;
 }
 
-std::string vec(const nlohmann::json& v) {
+std::string vec(const nlohmann::ordered_json& v) {
   char buf[128];
   std::snprintf(buf, sizeof buf, "%.6g %.6g %.6g", v[0].get<double>(), v[1].get<double>(),
                 v[2].get<double>());
   return buf;
 }
 
-void print_table(const nlohmann::json& d) {
+void print_table(const nlohmann::ordered_json& d) {
   std::cout << "model      " << d["model"].get<std::string>() << " (" << d["format"].get<std::string>()
             << ", unit " << d["unit"].get<std::string>()
             << (d["unit_from_file"].get<bool>() ? " from the file" : "") << ")\n";
@@ -122,7 +122,7 @@ void add_info_command(CLI::App& app) {
   command->callback([args] {
     const geometry::Frame model_frame = frame(args->model);
     const io::Model model = io::read_model(args->model.path, read_options(args->model));
-    const nlohmann::json d = describe(model, model_frame);
+    const nlohmann::ordered_json d = describe(model, model_frame);
     if (args->json)
       std::cout << d.dump(2) << "\n";
     else

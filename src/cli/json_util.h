@@ -7,9 +7,9 @@
 
 namespace prehend::cli {
 
-inline nlohmann::json to_json(const geometry::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+inline nlohmann::ordered_json to_json(const geometry::Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-inline nlohmann::json to_json(const geometry::BoundingBox& box) {
+inline nlohmann::ordered_json to_json(const geometry::BoundingBox& box) {
   if (box.empty()) return nullptr;
   return {{"min", to_json(box.min)}, {"max", to_json(box.max)}, {"size", to_json(box.size())}};
 }

@@ -21,7 +21,7 @@ using namespace prehend;
 namespace {
 
 struct Tally {
-  int files = 0, closed = 0, open = 0, unreadable = 0;
+  int files = 0, closed = 0, open = 0, clouds = 0, unreadable = 0;
 };
 
 std::vector<fs::path> files_in(const fs::path& dir, const std::set<std::string>& extensions) {
@@ -43,8 +43,13 @@ Tally check_all(const std::vector<fs::path>& files, const std::set<std::string>&
     const auto start = std::chrono::steady_clock::now();
     try {
       const io::Model model = io::read_model(path.string());
-      ASSERT_EQ(model.kind, io::ModelKind::Mesh) << path;
-      ASSERT_TRUE(model.repair.has_value()) << path;
+      if (model.kind == io::ModelKind::PointCloud) {  // a PLY of points among the meshes
+        ++tally.clouds;
+        EXPECT_GT(model.cloud.size(), 0u) << path;
+        continue;
+      }
+      EXPECT_TRUE(model.repair.has_value()) << path;
+      if (!model.repair) continue;
       const bool closed = model.repair->closed;
       const auto mp = geometry::mass_properties(model.mesh, closed);
       const auto box = geometry::bounding_box(model.mesh.vertices);
@@ -83,7 +88,7 @@ TEST(RealModels, OcctMiscSampleParts) {
     files.insert(files.end(), more.begin(), more.end());
   }
   // These hold only edges or wires: nothing to grasp, so a clear error is the right answer.
-  const std::set<std::string> no_surface = {"edge.brep"};
+  const std::set<std::string> no_surface = {"edge.brep", "asahi.brep"};
   const Tally t = check_all(files, no_surface);
   std::cout << "occt-misc: " << t.files << " files, " << t.closed << " closed, " << t.open
             << " open, " << t.unreadable << " without surface\n";
@@ -96,6 +101,6 @@ TEST(RealModels, CgalDemoMeshes) {
   const auto files = files_in(meshes, {".off", ".stl", ".ply", ".obj"});
   const Tally t = check_all(files, {});
   std::cout << "cgal: " << t.files << " files, " << t.closed << " closed, " << t.open << " open, "
-            << t.unreadable << " unreadable\n";
+            << t.clouds << " point clouds, " << t.unreadable << " unreadable\n";
   EXPECT_GE(t.closed, 50) << "too few closed meshes: the test would prove little";
 }
