@@ -53,10 +53,18 @@ target_link_libraries(prehend_io
   PRIVATE assimp::assimp TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo
           TKMesh TKShHealing TKXSBase TKSTEP TKSTEPBase TKSTEPAttr TKSTEP209 TKIGES TKBO TKPrim)
 
+prehend_module(features)
+target_link_libraries(prehend_features PUBLIC prehend::geometry)
+
+find_package(SQLite3 REQUIRED)
+prehend_module(data)
+target_link_libraries(prehend_data PUBLIC prehend::features PRIVATE SQLite::SQLite3)
+
 file(GLOB_RECURSE PREHEND_CLI_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(prehend ${PREHEND_CLI_SRC})
 target_compile_options(prehend PRIVATE ${PREHEND_WARNINGS})
 target_link_libraries(prehend PRIVATE prehend::io prehend::geometry nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(prehend PRIVATE prehend::data prehend::features)
 
 if(PREHEND_BUILD_TESTS)
   enable_testing()
@@ -65,3 +73,15 @@ endif()
 if(PREHEND_BUILD_BENCH AND NOT PREHEND_SANITIZE)
   add_subdirectory(bench)
 endif()
+
+# The crowdsourcing server (docs/serve.md). Debian's cpp-httplib is a compiled library with a
+# pkg-config file (no CMake package); its defines must match the build, so take them from there.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_link_libraries(prehend_data PUBLIC prehend::io)  # data::add_model_file reads model files
+prehend_module(serve)
+target_link_libraries(prehend_serve
+  PUBLIC prehend::data prehend::io prehend::features
+  PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(prehend PRIVATE prehend::serve)
+target_compile_definitions(prehend PRIVATE PREHEND_DEFAULT_WEB_DIR="${CMAKE_SOURCE_DIR}/web/dist")

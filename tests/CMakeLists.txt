@@ -34,3 +34,24 @@ target_compile_options(prehend_real_tests PRIVATE ${PREHEND_WARNINGS})
 target_compile_definitions(prehend_real_tests PRIVATE PREHEND_TEST_CACHE="${PREHEND_MODEL_CACHE}")
 target_link_libraries(prehend_real_tests PRIVATE GTest::gtest_main prehend::io prehend::geometry)
 gtest_discover_tests(prehend_real_tests DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED test_models TIMEOUT 900)
+
+prehend_tests(features prehend::features)
+prehend_tests(data prehend::data prehend::features SQLite::SQLite3)
+
+# The crowdsourcing server: in-process API, validation and load tests, and a kill test that
+# runs build/bin/prehend serve as a child process (docs/serve.md).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB_TESTS REQUIRED IMPORTED_TARGET cpp-httplib)
+prehend_tests(serve prehend::serve prehend::data prehend::io prehend::geometry
+              PkgConfig::HTTPLIB_TESTS nlohmann_json::nlohmann_json Threads::Threads)
+add_dependencies(prehend_serve_tests prehend)
+# The annotator page in Debian's chromium (playwright-core): needs the built pages (make web)
+# and web/node_modules (npm ci); it starts its own `prehend serve` on a free loopback port.
+find_program(PREHEND_NODE node)
+if(PREHEND_NODE)
+  add_test(NAME web_annotate_browser
+           COMMAND ${PREHEND_NODE} ${CMAKE_SOURCE_DIR}/web/tests/annotate.test.mjs $<TARGET_FILE:prehend>)
+  set_tests_properties(web_annotate_browser PROPERTIES TIMEOUT 180)
+else()
+  message(WARNING "node not found: the browser test web_annotate_browser is not registered (scripts/install-deps)")
+endif()

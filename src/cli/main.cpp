@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "prehend 0.1.0");
   prehend::cli::add_info_command(app);
+  prehend::cli::add_db_command(app);
+  prehend::cli::add_serve_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

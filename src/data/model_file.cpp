@@ -40,8 +40,9 @@ ModelFile read_model_file(const std::string& path, const ModelFileOptions& optio
   } else {
     out.canonical_cloud = geometry::transformed(model.cloud, to_canonical);
     const auto& pts = out.canonical_cloud.points;
-    record.centroid_m = std::accumulate(pts.begin(), pts.end(), geometry::Vec3(geometry::Vec3::Zero())) /
-                        static_cast<double>(pts.size());
+    record.centroid_m =
+        std::accumulate(pts.begin(), pts.end(), geometry::Vec3(geometry::Vec3::Zero())) /
+        static_cast<double>(pts.size());
     record.size_m = geometry::bounding_box(pts).diagonal();
   }
   return out;
@@ -50,13 +51,15 @@ ModelFile read_model_file(const std::string& path, const ModelFileOptions& optio
 geometry::TriangleMesh canonical_mesh(const io::Model& model, const ModelRecord& record) {
   Eigen::Matrix4d M;
   for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) M(r, c) = record.T_canonical_input[static_cast<std::size_t>(4 * r + c)];
+    for (int c = 0; c < 4; ++c)
+      M(r, c) = record.T_canonical_input[static_cast<std::size_t>(4 * r + c)];
   const Eigen::Affine3d T(M);
   const double unit_per_metre = 1.0 / model.metres_per_unit;
   geometry::TriangleMesh out;
   out.triangles = model.mesh.triangles;
   out.vertices.reserve(model.mesh.vertices.size());
-  for (const geometry::Vec3& v : model.mesh.vertices) out.vertices.push_back(T * (v * unit_per_metre));
+  for (const geometry::Vec3& v : model.mesh.vertices)
+    out.vertices.push_back(T * (v * unit_per_metre));
   // A reflection in the stored transform would turn the triangles inside out: keep them outward.
   if (T.linear().determinant() < 0.0)
     for (auto& t : out.triangles) std::swap(t[1], t[2]);

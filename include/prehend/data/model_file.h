@@ -15,10 +15,10 @@
 namespace prehend::data {
 
 struct ModelFileOptions {
-  io::ReadOptions read;   // unit of unit-less files, CAD tessellation, repair
-  geometry::Frame frame;  // the file's up and front axes (default +y up, +z front)
-  std::string name;       // unique model name; empty: the file name's stem
-  std::string family;     // object family, may be empty
+  io::ReadOptions read;    // unit of unit-less files, CAD tessellation, repair
+  geometry::Frame frame;   // the file's up and front axes (default +y up, +z front)
+  std::string name;        // unique model name; empty: the file name's stem
+  std::string family;      // object family, may be empty
   bool synthetic = false;  // a generated object, not a real one
 };
 
@@ -43,9 +43,9 @@ ModelFile read_model_file(const std::string& path, const ModelFileOptions& optio
 geometry::TriangleMesh canonical_mesh(const io::Model& model, const ModelRecord& record);
 
 struct AddModelFileResult {
-  std::int64_t id = 0;     // the model's id in the database
-  bool added = false;      // false: a file with the same content was already stored
-  std::string name;        // the stored name
+  std::int64_t id = 0;  // the model's id in the database
+  bool added = false;   // false: a file with the same content was already stored
+  std::string name;     // the stored name
   std::vector<std::string> warnings;
 };
 

@@ -1,0 +1,825 @@
+// The crowdsourcing server: routes, validation, sessions and server-side labelling time.
+// cpp-httplib stays in this file (its headers break Eigen's when included first: Eigen comes in
+// through our headers above it). docs/serve.md is the API reference.
+#include "prehend/serve/server.h"
+
+#include "prehend/data/export.h"
+#include "prehend/data/grasp_database.h"
+#include "prehend/data/model_file.h"
+#include "prehend/data/sha256.h"
+#include "prehend/error.h"
+#include "prehend/features/pair_features.h"
+#include "prehend/geometry/random.h"
+#include "prehend/io/read_model.h"
+#include "surface.h"
+
+#include <nlohmann/json.hpp>
+
+#include <httplib.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+
+namespace prehend::serve {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+/// A request the server refuses: `status` (4xx) and a message for the JSON error body.
+struct HttpError {
+  int status;
+  std::string message;
+};
+
+[[noreturn]] void fail(int status, std::string message) {
+  throw HttpError{status, std::move(message)};
+}
+
+void send_json(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_header("Cache-Control", "no-store");
+  res.set_content(body.dump(), "application/json");
+}
+
+void send_error(httplib::Response& res, int status, const std::string& message) {
+  send_json(res, status, json{{"error", message}});
+}
+
+std::string random_hex(std::size_t bytes) {
+  static std::mutex mutex;
+  static std::random_device device;  // /dev/urandom: tokens must not be guessable
+  std::lock_guard<std::mutex> lock(mutex);
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < bytes; ++i) {
+    const unsigned v = device() & 0xffu;
+    out.push_back(digits[v >> 4]);
+    out.push_back(digits[v & 15u]);
+  }
+  return out;
+}
+
+bool constant_time_equal(const std::string& a, const std::string& b) {
+  unsigned diff = a.size() == b.size() ? 0u : 1u;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    diff |= static_cast<unsigned>(a[i]) ^ static_cast<unsigned>(i < b.size() ? b[i] : 0);
+  return diff == 0;
+}
+
+// ---- reading the JSON a client sends ----
+
+json parse_body(const httplib::Request& req) {
+  if (req.body.empty()) fail(400, "the request has no body (expected a JSON object)");
+  json body = json::parse(req.body, nullptr, /*allow_exceptions=*/false);
+  if (body.is_discarded()) fail(400, "the body is not well-formed JSON");
+  if (!body.is_object()) fail(400, "the body must be a JSON object");
+  return body;
+}
+
+const json& field(const json& obj, const char* name) {
+  const auto it = obj.find(name);
+  if (it == obj.end() || it->is_null()) fail(400, std::string("missing field '") + name + "'");
+  return *it;
+}
+
+std::string string_field(const json& obj, const char* name, std::size_t max_len) {
+  const json& v = field(obj, name);
+  if (!v.is_string()) fail(400, std::string("'") + name + "' must be a string");
+  const std::string s = v.get<std::string>();
+  if (s.empty() || s.size() > max_len)
+    fail(400, std::string("'") + name + "' must be 1-" + std::to_string(max_len) + " characters");
+  for (const char c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      fail(400, std::string("'") + name + "' holds a control character");
+  return s;
+}
+
+std::int64_t id_field(const json& obj, const char* name) {
+  const json& v = field(obj, name);
+  if (!v.is_number_integer() || v.get<std::int64_t>() <= 0)
+    fail(400, std::string("'") + name + "' must be a positive integer");
+  return v.get<std::int64_t>();
+}
+
+double finite_number(const json& v, const std::string& what) {
+  if (!v.is_number()) fail(400, what + " must be a number");
+  const double x = v.get<double>();
+  if (!std::isfinite(x)) fail(400, what + " must be finite");
+  return x;
+}
+
+// A palm as {"position": [x, y, z]} (or the bare array), canonical frame, metres.
+geometry::Vec3 point_field(const json& obj, const char* name) {
+  const json* v = &field(obj, name);
+  if (v->is_object()) v = &field(*v, "position");
+  if (!v->is_array() || v->size() != 3)
+    fail(400, std::string("'") + name + "' must be {\"position\": [x, y, z]}");
+  geometry::Vec3 p;
+  for (int k = 0; k < 3; ++k) p[k] = finite_number((*v)[static_cast<std::size_t>(k)], name);
+  return p;
+}
+
+int label_field(const json& obj, const char* name) {
+  const json& v = field(obj, name);
+  if (!v.is_number_integer() || (v.get<std::int64_t>() != 0 && v.get<std::int64_t>() != 1))
+    fail(422, std::string("'") + name + "' must be 0 (bad) or 1 (good)");
+  return static_cast<int>(v.get<std::int64_t>());
+}
+
+json vec_json(const geometry::Vec3& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
+
+const char* content_type(const fs::path& path) {
+  const std::string ext = path.extension().string();
+  if (ext == ".html") return "text/html; charset=utf-8";
+  if (ext == ".js" || ext == ".mjs") return "text/javascript; charset=utf-8";
+  if (ext == ".css") return "text/css; charset=utf-8";
+  if (ext == ".json" || ext == ".map") return "application/json";
+  if (ext == ".svg") return "image/svg+xml";
+  if (ext == ".png") return "image/png";
+  if (ext == ".ico") return "image/x-icon";
+  if (ext == ".wasm") return "application/wasm";
+  if (ext == ".txt") return "text/plain; charset=utf-8";
+  return "application/octet-stream";
+}
+
+// True when a (decoded) URL path could leave the folder it is resolved in: "..", ".", empty
+// segments ("//x" is absolute on some resolvers), backslashes, NUL or other control bytes.
+bool unsafe_path(const std::string& path) {
+  if (path.empty() || path[0] != '/') return true;
+  for (const char c : path)
+    if (c == '\\' || static_cast<unsigned char>(c) < 0x20) return true;
+  std::size_t start = 1;
+  while (start <= path.size()) {
+    const std::size_t end = std::min(path.find('/', start), path.size());
+    const std::string seg = path.substr(start, end - start);
+    if (seg == ".." || seg == ".") return true;
+    if (seg.empty() && end != path.size()) return true;   // "//" inside the path
+    if (seg.find(':') != std::string::npos) return true;  // "C:" and scheme-like segments
+    start = end + 1;
+  }
+  return false;
+}
+
+bool has_extension(const fs::path& p, std::initializer_list<const char*> exts) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  for (const char* e : exts)
+    if (ext == e) return true;
+  return false;
+}
+
+struct LoadedModel {
+  data::ModelRecord record;
+  std::unique_ptr<SurfaceLookup> surface;
+  std::string mesh_json;  // GET /api/models/{id}/mesh, built once
+};
+
+struct Session {
+  std::int64_t annotator_id = 0;
+  std::string handle;
+};
+
+struct Display {
+  std::string session;
+  std::int64_t model_id = 0;
+  Clock::time_point issued;
+  std::string request_id;       // set once a submit for it is in flight or stored
+  bool stored = false;          // a label for it is committed
+  double stored_seconds = 0.0;  // the time that label was given
+};
+
+}  // namespace
+
+struct Server::Impl {
+  ServerOptions options;
+  std::unique_ptr<data::GraspDatabase> db;
+  std::map<std::int64_t, LoadedModel> models;  // read-only after the constructor
+  std::vector<ServedModel> served;
+  std::vector<std::string> skipped;
+  fs::path web_root;  // canonical, or empty
+  httplib::Server http;
+  socket_t listen_socket = INVALID_SOCKET;
+  std::atomic<int> port{0};
+  bool bound = false;
+
+  std::mutex state_mutex;  // sessions, displays, region requests
+  std::unordered_map<std::string, Session> sessions;
+  std::unordered_map<std::string, Display> displays;
+  std::map<std::pair<std::int64_t, std::string>, std::int64_t> region_requests;
+
+  std::mutex draw_mutex;
+  geometry::Random rng;
+
+  explicit Impl(ServerOptions o) : options(std::move(o)), rng(options.seed) {}
+
+  void load_models();
+  void setup_routes();
+
+  const Session& session_or_fail(const std::string& token, Session& copy) {
+    std::lock_guard<std::mutex> lock(state_mutex);
+    const auto it = sessions.find(token);
+    if (it == sessions.end())
+      fail(401, "unknown session: start one with POST /api/session {\"handle\": ...}");
+    copy = it->second;
+    return copy;
+  }
+
+  const LoadedModel& model_or_fail(std::int64_t id) const {
+    const auto it = models.find(id);
+    if (it == models.end()) fail(404, "unknown model " + std::to_string(id));
+    return it->second;
+  }
+
+  SurfacePoint on_surface_or_fail(const LoadedModel& m, const geometry::Vec3& p,
+                                  const std::string& what) const {
+    const double tol_m = options.surface_tolerance_rel * m.record.size_m;
+    const auto sp = m.surface->closest(p, tol_m);
+    if (!sp) {
+      std::ostringstream msg;
+      msg << what << " is not on the surface of model " << m.record.id << " (tolerance " << tol_m
+          << " m)";
+      fail(422, msg.str());
+    }
+    return *sp;
+  }
+
+  void check_admin(const httplib::Request& req) const {
+    if (options.admin_token.empty()) fail(403, "the admin pages are disabled (no --admin-token)");
+    const std::string auth = req.get_header_value("Authorization");
+    if (auth.empty()) fail(401, "admin: send Authorization: Bearer TOKEN");
+    const std::string prefix = "Bearer ";
+    if (auth.rfind(prefix, 0) != 0 ||
+        !constant_time_equal(auth.substr(prefix.size()), options.admin_token))
+      fail(403, "admin: wrong token");
+  }
+
+  std::string session_token(const json& body) const { return string_field(body, "session", 128); }
+
+  // The labelling time of a submit: the server's clock from the display when it has one (and
+  // it was for this session and model), else the client's display_to_submit_seconds.
+  struct Timing {
+    double seconds = 0.0;
+    bool server = false;
+    std::string display_id;
+    bool replay = false;  // the display already holds a label with this request id
+  };
+
+  Timing timing(const json& body, const std::string& token, std::int64_t model_id,
+                const std::string& request_id, bool claim) {
+    Timing t;
+    const auto d = body.find("display_id");
+    if (d != body.end() && !d->is_null()) {
+      t.display_id = string_field(body, "display_id", 128);
+      std::lock_guard<std::mutex> lock(state_mutex);
+      const auto it = displays.find(t.display_id);
+      if (it != displays.end()) {
+        Display& disp = it->second;
+        if (disp.session != token) fail(403, "the display belongs to another session");
+        if (disp.model_id != model_id)
+          fail(409, "the display showed model " + std::to_string(disp.model_id) + ", not " +
+                        std::to_string(model_id));
+        if (!disp.request_id.empty() && claim) {
+          if (disp.request_id != request_id)
+            fail(409, "a label was already submitted for this display: fetch GET /api/next");
+          if (!disp.stored) fail(409, "a submit for this display is in progress; retry");
+          t.seconds = disp.stored_seconds;
+          t.server = true;
+          t.replay = true;
+          return t;
+        }
+        t.seconds = std::chrono::duration<double>(Clock::now() - disp.issued).count();
+        t.server = true;
+        if (claim) disp.request_id = request_id;
+      }
+    }
+    if (!t.server) {
+      const auto s = body.find("display_to_submit_seconds");
+      if (s == body.end() || s->is_null())
+        fail(400, t.display_id.empty()
+                      ? "send display_id (from GET /api/next) or display_to_submit_seconds"
+                      : "unknown display_id; send display_to_submit_seconds");
+      t.seconds = finite_number(*s, "display_to_submit_seconds");
+    }
+    if (t.seconds < options.min_seconds || t.seconds > options.max_seconds) {
+      release(t, claim);
+      std::ostringstream msg;
+      msg << "labelling time " << t.seconds << " s is implausible (allowed " << options.min_seconds
+          << "-" << options.max_seconds << " s)";
+      fail(422, msg.str());
+    }
+    return t;
+  }
+
+  void release(const Timing& t, bool claim) {
+    if (!claim || !t.server || t.replay) return;
+    std::lock_guard<std::mutex> lock(state_mutex);
+    const auto it = displays.find(t.display_id);
+    if (it != displays.end() && !it->second.stored) it->second.request_id.clear();
+  }
+
+  void commit(const Timing& t) {
+    if (!t.server || t.replay) return;
+    std::lock_guard<std::mutex> lock(state_mutex);
+    const auto it = displays.find(t.display_id);
+    if (it != displays.end()) {
+      it->second.stored = true;
+      it->second.stored_seconds = t.seconds;
+    }
+  }
+
+  void prune_displays() {  // state_mutex held
+    if (displays.size() < 200000) return;
+    const auto too_old = Clock::now() - std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(2 * options.max_seconds));
+    for (auto it = displays.begin(); it != displays.end();)
+      it = it->second.issued < too_old ? displays.erase(it) : std::next(it);
+  }
+
+  // ---- handlers ----
+  void health(const httplib::Request&, httplib::Response& res) {
+    send_json(res, 200,
+              {{"status", "ok"},
+               {"models", models.size()},
+               {"grasps", db->count_grasps(true)},
+               {"schema_version", data::kSchemaVersion}});
+  }
+
+  void create_session(const httplib::Request& req, httplib::Response& res) {
+    const json body = parse_body(req);
+    const std::string handle = string_field(body, "handle", 64);
+    const std::int64_t annotator = db->add_or_get_annotator(handle);  // InputError -> 422
+    const std::string token = random_hex(16);
+    {
+      std::lock_guard<std::mutex> lock(state_mutex);
+      sessions[token] = Session{annotator, handle};
+    }
+    send_json(res, 200, {{"session", token}, {"annotator_id", annotator}, {"handle", handle}});
+  }
+
+  std::string query_session(const httplib::Request& req) const {
+    std::string token = req.get_param_value("session");
+    if (token.empty()) token = req.get_param_value("annotator");
+    if (token.empty()) fail(401, "missing ?session=TOKEN (from POST /api/session)");
+    return token;
+  }
+
+  void next(const httplib::Request& req, httplib::Response& res) {
+    const std::string token = query_session(req);
+    Session s;
+    session_or_fail(token, s);
+    std::int64_t id = 0;
+    {
+      std::lock_guard<std::mutex> lock(draw_mutex);
+      // The database may hold models this folder lacks: draw again (at most a few times).
+      for (int attempt = 0; attempt < 32 && !models.count(id); ++attempt) id = db->draw_model(rng);
+      if (!models.count(id)) {
+        auto it = models.begin();
+        std::advance(it, static_cast<long>(rng.index(models.size())));
+        id = it->first;
+      }
+    }
+    const LoadedModel& m = models.at(id);
+    const std::string display = random_hex(16);
+    {
+      std::lock_guard<std::mutex> lock(state_mutex);
+      prune_displays();
+      displays[display] = Display{token, id, Clock::now(), {}, false, 0.0};
+    }
+    send_json(res, 200,
+              {{"model_id", id},
+               {"name", m.record.name},
+               {"size_m", m.record.size_m},
+               {"centroid", vec_json(m.record.centroid_m)},
+               {"tolerance_m", options.surface_tolerance_rel * m.record.size_m},
+               {"mesh_url", "/api/models/" + std::to_string(id) + "/mesh"},
+               {"display_id", display}});
+  }
+
+  void list_models(const httplib::Request&, httplib::Response& res) {
+    json out = json::array();
+    for (const auto& [id, m] : models)
+      out.push_back({{"id", id},
+                     {"name", m.record.name},
+                     {"size_m", m.record.size_m},
+                     {"triangles", m.surface->mesh().num_triangles()}});
+    send_json(res, 200, {{"models", out}});
+  }
+
+  void mesh(const httplib::Request& req, httplib::Response& res) {
+    const std::string digits = req.matches[1];
+    if (digits.size() > 18) fail(404, "unknown model " + digits);
+    const LoadedModel& m = model_or_fail(std::stoll(digits));
+    res.status = 200;
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(m.mesh_json, "application/json");
+  }
+
+  void submit_grasp(const httplib::Request& req, httplib::Response& res) {
+    const json body = parse_body(req);
+    const std::string token = session_token(body);
+    Session s;
+    session_or_fail(token, s);
+    for (const char* claimed : {"annotator_id", "annotator"}) {
+      const auto it = body.find(claimed);
+      if (it == body.end() || it->is_null()) continue;
+      const bool same = (it->is_number_integer() && it->get<std::int64_t>() == s.annotator_id) ||
+                        (it->is_string() && it->get<std::string>() == s.handle);
+      if (!same) fail(403, "labels are stored for the session's annotator only");
+    }
+    const std::string request_id = string_field(body, "request_id", 128);
+    const LoadedModel& m = model_or_fail(id_field(body, "model_id"));
+    const int label = label_field(body, "label");
+    const geometry::Vec3 right = point_field(body, "right");
+    const geometry::Vec3 left = point_field(body, "left");
+    const SurfacePoint r = on_surface_or_fail(m, right, "the right palm");
+    const SurfacePoint l = on_surface_or_fail(m, left, "the left palm");
+
+    data::GraspRecord g;
+    g.model_id = m.record.id;
+    g.annotator_id = s.annotator_id;
+    g.right = {r.point_m, r.normal};
+    g.left = {l.point_m, l.normal};
+    g.label = label;
+    g.source = data::GraspSource::Web;
+    g.request_id = request_id;
+    if (const auto problem = features::pair_problem(g.right, g.left, m.record.centroid_m))
+      fail(422, std::string("the pair cannot be used: ") + *problem);
+    if ((r.point_m - l.point_m).norm() < options.surface_tolerance_rel * m.record.size_m)
+      fail(422, "the two palms are at the same point");
+
+    const Timing t = timing(body, token, m.record.id, request_id, /*claim=*/true);
+    g.seconds = t.seconds;
+    data::GraspInsert ins;
+    try {
+      ins = db->add_grasp(g);  // commits (synchronous = FULL) before we answer
+    } catch (...) {
+      release(t, true);
+      throw;
+    }
+    commit(t);
+    send_json(res, 200,
+              {{"id", ins.id},
+               {"inserted", ins.inserted},
+               {"seconds", t.seconds},
+               {"timing", t.server ? "server" : "client"},
+               {"right", {{"position", vec_json(r.point_m)}, {"normal", vec_json(r.normal)}}},
+               {"left", {{"position", vec_json(l.point_m)}, {"normal", vec_json(l.normal)}}}});
+  }
+
+  void submit_regions(const httplib::Request& req, httplib::Response& res) {
+    const json body = parse_body(req);
+    const std::string token = session_token(body);
+    Session s;
+    session_or_fail(token, s);
+    const std::string request_id = string_field(body, "request_id", 128);
+    const LoadedModel& m = model_or_fail(id_field(body, "model_id"));
+    const json& points = field(body, "points");
+    if (!points.is_array() || points.empty())
+      fail(400,
+           "'points' must be a non-empty array of {\"position\": [x,y,z], \"graspable\": 0|1}");
+    if (points.size() > options.max_region_points)
+      fail(413, "at most " + std::to_string(options.max_region_points) + " points per request");
+    std::vector<data::RegionLabel> labels;
+    labels.reserve(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const json& p = points[i];
+      const std::string what = "points[" + std::to_string(i) + "]";
+      if (!p.is_object()) fail(400, what + " must be an object");
+      const geometry::Vec3 pos = point_field(p, "position");
+      data::RegionLabel rl;
+      rl.point_m = on_surface_or_fail(m, pos, what).point_m;
+      rl.graspable = label_field(p, "graspable") == 1;
+      labels.push_back(rl);
+    }
+    {
+      std::lock_guard<std::mutex> lock(state_mutex);
+      const auto it = region_requests.find({s.annotator_id, request_id});
+      if (it != region_requests.end()) {
+        send_json(res, 200, {{"stored", it->second}, {"inserted", false}});
+        return;
+      }
+    }
+    const Timing t = timing(body, token, m.record.id, request_id, /*claim=*/false);
+    for (auto& rl : labels) rl.seconds = t.seconds / static_cast<double>(labels.size());
+    std::int64_t stored = 0;
+    {
+      // Serialise the check and the write so a retry racing its original stores once.
+      std::lock_guard<std::mutex> region_lock(region_mutex);
+      {
+        std::lock_guard<std::mutex> lock(state_mutex);
+        const auto it = region_requests.find({s.annotator_id, request_id});
+        if (it != region_requests.end()) {
+          send_json(res, 200, {{"stored", it->second}, {"inserted", false}});
+          return;
+        }
+      }
+      stored = db->add_region_labels(m.record.id, s.annotator_id, labels);
+      std::lock_guard<std::mutex> lock(state_mutex);
+      region_requests[{s.annotator_id, request_id}] = stored;
+    }
+    send_json(res, 200, {{"stored", stored}, {"inserted", true}, {"seconds", t.seconds}});
+  }
+  std::mutex region_mutex;
+
+  void admin_stats(const httplib::Request& req, httplib::Response& res) {
+    check_admin(req);
+    const data::DatabaseStats st = db->stats();
+    json per_model = json::array();
+    for (const auto& m : st.per_model)
+      per_model.push_back({{"id", m.model_id},
+                           {"name", m.name},
+                           {"good", m.good},
+                           {"bad", m.bad},
+                           {"flagged", m.flagged},
+                           {"drawn", m.drawn},
+                           {"region_labels", m.region_labels},
+                           {"served", models.count(m.model_id) > 0}});
+    json per_annotator = json::array();
+    for (const auto& a : st.per_annotator)
+      per_annotator.push_back({{"id", a.annotator_id},
+                               {"handle", a.handle},
+                               {"good", a.good},
+                               {"bad", a.bad},
+                               {"flagged", a.flagged},
+                               {"mean_seconds", a.mean_seconds}});
+    std::size_t live_sessions = 0;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex);
+      live_sessions = sessions.size();
+    }
+    send_json(res, 200,
+              {{"models", st.models},
+               {"annotators", st.annotators},
+               {"sessions", live_sessions},
+               {"labels",
+                {{"good", st.good},
+                 {"bad", st.bad},
+                 {"flagged", st.flagged},
+                 {"total", st.good + st.bad + st.flagged}}},
+               {"region_labels", st.region_labels},
+               {"mean_seconds", st.mean_seconds},
+               {"agreement",
+                {{"label_pairs", st.agreement.label_pairs},
+                 {"agreeing", st.agreement.agreeing},
+                 {"groups", st.agreement.groups},
+                 {"rate", st.agreement.rate},
+                 {"kappa", st.agreement.kappa ? json(*st.agreement.kappa) : json(nullptr)}}},
+               {"per_model", per_model},
+               {"per_annotator", per_annotator}});
+  }
+
+  void admin_export(const httplib::Request& req, httplib::Response& res) {
+    check_admin(req);
+    const std::string format = req.get_param_value("format");
+    if (format != "arff" && format != "csv") fail(400, "format must be arff or csv");
+    const bool include_flagged = req.get_param_value("include_flagged") == "1";
+    const auto models_all = db->models();
+    const auto grasps = db->grasps({.include_flagged = include_flagged, .model_id = {}});
+    std::ostringstream text;
+    if (format == "arff")
+      data::write_arff(text, grasps, models_all,
+                       "exported by prehend serve\nlabels: " + std::to_string(grasps.size()));
+    else
+      data::write_csv(text, grasps, models_all);
+    res.status = 200;
+    res.set_header("Cache-Control", "no-store");
+    res.set_header("Content-Disposition", "attachment; filename=\"grasps." + format + "\"");
+    res.set_content(text.str(), format == "arff" ? "text/plain; charset=utf-8" : "text/csv");
+  }
+
+  void static_file(const httplib::Request& req, httplib::Response& res) {
+    if (req.path.rfind("/api/", 0) == 0 || req.path == "/api")
+      fail(404, "no such API: " + req.path);
+    if (web_root.empty()) fail(404, "no web pages are served (build them: make web)");
+    std::string rel = req.path.substr(1);
+    if (rel.empty() || rel.back() == '/') rel += "index.html";
+    const fs::path full = fs::weakly_canonical(web_root / fs::path(rel));
+    const std::string root = web_root.string() + "/";
+    if (full.string().rfind(root, 0) != 0) fail(400, "the path leaves the web folder");
+    std::error_code ec;
+    if (!fs::is_regular_file(full, ec)) fail(404, "not found: " + req.path);
+    std::ifstream in(full, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    if (!in && !in.eof()) fail(404, "not found: " + req.path);
+    res.status = 200;
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(bytes.str(), content_type(full));
+  }
+};
+
+void Server::Impl::load_models() {
+  std::error_code ec;
+  if (!fs::is_directory(options.models_dir, ec))
+    throw InputError(options.models_dir, "not a folder of model files");
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(options.models_dir, ec))
+    if (entry.is_regular_file() &&
+        has_extension(entry.path(), {".stl", ".obj", ".ply", ".off", ".gltf", ".glb", ".step",
+                                     ".stp", ".iges", ".igs", ".brep", ".brp"}))
+      files.push_back(entry.path());
+  if (ec) throw InputError(options.models_dir, "cannot list the folder: " + ec.message());
+  std::sort(files.begin(), files.end());
+  for (const fs::path& path : files) {
+    const std::string file = path.string();
+    try {
+      data::ModelRecord record;
+      geometry::TriangleMesh canonical;
+      bool added = false;
+      if (const auto known = db->find_model_by_hash(data::sha256_file(file))) {
+        // Stored before (by `db add-model` or an earlier start): its stored transform rules.
+        record = *known;
+        data::ModelFileOptions opts;
+        if (record.unit != "m") opts.read.unit = record.unit;
+        const io::Model model = io::read_model(file, opts.read);
+        if (model.kind != io::ModelKind::Mesh)
+          throw InputError(file, "a point cloud has no surface to click on");
+        canonical = data::canonical_mesh(model, record);
+      } else {
+        data::ModelFileOptions opts;
+        data::ModelFile mf = data::read_model_file(file, opts);
+        if (mf.model.kind != io::ModelKind::Mesh)
+          throw InputError(file, "a point cloud has no surface to click on");
+        if (db->find_model_by_name(mf.record.name))  // same name, other content
+          mf.record.name += "-" + mf.record.content_sha256.substr(0, 8);
+        mf.record.id = db->add_model(mf.record);
+        record = mf.record;
+        canonical = std::move(mf.canonical_mesh);
+        added = true;
+        for (const auto& w : mf.warnings)
+          if (!options.quiet) std::cerr << "prehend serve: " << file << ": warning: " << w << "\n";
+      }
+      if (canonical.empty()) throw InputError(file, "the mesh has no triangles");
+      if (models.count(record.id))
+        throw InputError(file, "the same content as " + models.at(record.id).record.file +
+                                   " (model " + std::to_string(record.id) + ")");
+      LoadedModel lm;
+      lm.record = record;
+      json mesh{{"id", record.id},
+                {"name", record.name},
+                {"size_m", record.size_m},
+                {"centroid", vec_json(record.centroid_m)},
+                {"frame", "canonical: gravity -y, front +z, metres"}};
+      json verts = json::array(), tris = json::array();
+      for (const auto& v : canonical.vertices)
+        for (int k = 0; k < 3; ++k) verts.push_back(static_cast<float>(v[k]));
+      for (const auto& t : canonical.triangles)
+        for (int k = 0; k < 3; ++k) tris.push_back(t[static_cast<std::size_t>(k)]);
+      mesh["vertices"] = std::move(verts);
+      mesh["triangles"] = std::move(tris);
+      lm.mesh_json = mesh.dump();
+      const std::size_t ntri = canonical.num_triangles();
+      lm.surface = std::make_unique<SurfaceLookup>(std::move(canonical));
+      served.push_back({record.id, record.name, record.file, ntri, record.size_m, added});
+      models.emplace(record.id, std::move(lm));
+    } catch (const InputError& e) {
+      skipped.push_back(e.what());
+      if (!options.quiet) std::cerr << "prehend serve: skipped " << e.what() << "\n";
+    }
+  }
+  if (models.empty())
+    throw InputError(options.models_dir,
+                     "no usable model files (STEP, IGES, BRep, STL, OBJ, PLY, OFF, glTF)");
+}
+
+void Server::Impl::setup_routes() {
+  auto wrap = [this](void (Impl::*fn)(const httplib::Request&, httplib::Response&)) {
+    return [this, fn](const httplib::Request& req, httplib::Response& res) {
+      try {
+        (this->*fn)(req, res);
+      } catch (const HttpError& e) {
+        send_error(res, e.status, e.message);
+      } catch (const InputError& e) {
+        send_error(res, 422, e.what());  // the database refused a value; nothing was written
+      } catch (const json::exception& e) {
+        send_error(res, 400, std::string("bad JSON value: ") + e.what());
+      } catch (const std::exception& e) {
+        std::cerr << "prehend serve: " << req.method << " " << req.path << ": " << e.what() << "\n";
+        send_error(res, 500, "internal error");
+      }
+    };
+  };
+  http.set_payload_max_length(options.max_body_bytes);
+  // cpp-httplib 0.11 listens with a backlog of 5: a burst of annotators connecting at once
+  // overflows it and some connections are reset. Remember the socket and listen again with a
+  // real backlog after binding (Linux updates the backlog of a listening socket).
+  http.set_socket_options([this](socket_t sock) {
+    httplib::default_socket_options(sock);
+    listen_socket = sock;
+  });
+  const int threads = std::max(2, options.threads);
+  http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  http.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (unsafe_path(req.path)) {
+      send_error(res, 400, "the path is not allowed");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    std::string msg = "error";
+    if (res.status == 404)
+      msg = "not found";
+    else if (res.status == 405)
+      msg = "method not allowed";
+    else if (res.status == 413)
+      msg = "the request body is too large";
+    else if (res.status == 400)
+      msg = "bad request";
+    else if (res.status == 414)
+      msg = "the URL is too long";
+    res.set_content(json{{"error", msg}}.dump(), "application/json");
+  });
+  http.set_exception_handler([](const httplib::Request&, httplib::Response& res,
+                                std::exception_ptr) { send_error(res, 500, "internal error"); });
+  http.Get("/api/health", wrap(&Impl::health));
+  http.Post("/api/session", wrap(&Impl::create_session));
+  http.Get("/api/next", wrap(&Impl::next));
+  http.Get("/api/models", wrap(&Impl::list_models));
+  http.Get(R"(/api/models/(\d+)/mesh)", wrap(&Impl::mesh));
+  http.Post("/api/grasps", wrap(&Impl::submit_grasp));
+  http.Post("/api/regions", wrap(&Impl::submit_regions));
+  http.Get("/api/admin/stats", wrap(&Impl::admin_stats));
+  http.Get("/api/admin/export", wrap(&Impl::admin_export));
+  http.Get(".*", wrap(&Impl::static_file));
+}
+
+Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
+  Impl& s = *impl_;
+  if (s.options.port < 0 || s.options.port > 65535)
+    throw InputError("--port", "must be 0-65535 (0: any free port)");
+  std::error_code dir_ec;  // before the database is created: a typo must not leave a file
+  if (!fs::is_directory(s.options.models_dir, dir_ec))
+    throw InputError(s.options.models_dir, "not a folder of model files");
+  s.db = std::make_unique<data::GraspDatabase>(s.options.db_path);
+  if (!s.options.web_dir.empty()) {
+    std::error_code ec;
+    if (!fs::is_directory(s.options.web_dir, ec))
+      throw InputError(s.options.web_dir, "the web folder does not exist (build it: make web)");
+    s.web_root = fs::canonical(s.options.web_dir);
+  }
+  s.load_models();
+  s.setup_routes();
+}
+
+Server::~Server() {
+  stop();
+}
+
+int Server::bind() {
+  Impl& s = *impl_;
+  if (s.bound) return s.port;
+  int port = s.options.port;
+  if (port == 0) {
+    port = s.http.bind_to_any_port(s.options.host);
+    if (port <= 0) throw InputError(s.options.host, "cannot bind to a free port");
+  } else if (!s.http.bind_to_port(s.options.host, port)) {
+    throw InputError(s.options.host + ":" + std::to_string(port),
+                     "cannot listen (address in use or not allowed)");
+  }
+  if (s.listen_socket != INVALID_SOCKET) ::listen(s.listen_socket, SOMAXCONN);
+  s.port = port;
+  s.bound = true;
+  return port;
+}
+
+void Server::run() {
+  bind();
+  impl_->http.listen_after_bind();
+}
+
+void Server::stop() {
+  if (impl_) impl_->http.stop();
+}
+
+bool Server::running() const {
+  return impl_->http.is_running();
+}
+int Server::port() const {
+  return impl_->port;
+}
+const std::vector<ServedModel>& Server::models() const {
+  return impl_->served;
+}
+const std::vector<std::string>& Server::skipped() const {
+  return impl_->skipped;
+}
+
+}  // namespace prehend::serve

@@ -1,0 +1,194 @@
+// `prehend serve` as a child process, SIGKILLed while eight clients submit: after the kill every
+// label that got a 200 is in the database; after a restart, retrying every request (answered or
+// not) stores nothing twice; SIGTERM then stops the server cleanly (exit 0).
+#include "serve_test_util.h"
+
+#include <atomic>
+#include <csignal>
+#include <mutex>
+#include <set>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace prehend::serve::test {
+namespace {
+
+struct Child {
+  pid_t pid = -1;
+  int port = 0;
+};
+
+// Starts `prehend serve` on a free port and waits (at most 60 s) for its "listening on" line.
+Child start_server(const std::string& db, const std::string& models) {
+  int out[2];
+  if (pipe(out) != 0) return {};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(out[1], STDOUT_FILENO);
+    close(out[0]);
+    close(out[1]);
+    execl(PREHEND_BIN, PREHEND_BIN, "serve", "--db", db.c_str(), "--models", models.c_str(),
+          "--port", "0", "--threads", "8", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(out[1]);
+  Child child{pid, 0};
+  std::string text;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    pollfd p{out[0], POLLIN, 0};
+    if (poll(&p, 1, 200) <= 0) continue;
+    char buf[512];
+    const ssize_t n = read(out[0], buf, sizeof buf);
+    if (n <= 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    const std::string key = "listening on http://127.0.0.1:";
+    const auto at = text.find(key);
+    if (at != std::string::npos && text.find('/', at + key.size()) != std::string::npos) {
+      child.port = std::stoi(text.substr(at + key.size()));
+      break;
+    }
+  }
+  // Keep draining the child's output so it never blocks on a full pipe.
+  std::thread([fd = out[0]] {
+    char buf[512];
+    while (read(fd, buf, sizeof buf) > 0) {
+    }
+    close(fd);
+  }).detach();
+  return child;
+}
+
+// "k<client>-<n>" (built with append: GCC 12 warns falsely on the chained operator+).
+std::string request_id(int client, int n) {
+  std::string id = "k";
+  id.append(std::to_string(client)).append("-").append(std::to_string(n));
+  return id;
+}
+
+struct Attempt {
+  std::string handle, request_id;
+  json body;  // without the session
+};
+
+TEST(ServeKill, EveryAcknowledgedLabelSurvivesSigkill) {
+  TempDir dir;
+  write_box_models(dir.path("models"));
+  const std::string db = dir.path("g.db");
+  Child child = start_server(db, dir.path("models"));
+  ASSERT_GT(child.port, 0) << "prehend serve did not start";
+
+  // Model ids by name (the server registered them).
+  std::map<std::int64_t, geometry::Vec3> sizes;
+  {
+    data::GraspDatabase d(db, data::OpenOptions{.create = false});
+    for (const auto& m : d.models()) sizes[m.id] = box_sizes().at(m.name);
+  }
+  ASSERT_EQ(sizes.size(), 2u);
+
+  constexpr int kClients = 8;
+  std::atomic<bool> stop{false};
+  std::atomic<int> acked_count{0};
+  std::mutex mutex;
+  std::vector<Attempt> attempted;
+  std::set<std::pair<std::string, std::string>> acked;
+  std::vector<std::thread> clients;
+  for (int a = 0; a < kClients; ++a) {
+    clients.emplace_back([&, a] {
+      geometry::Random rng(77 + static_cast<std::uint64_t>(a));
+      const std::string handle = "killer-" + std::to_string(a);
+      httplib::Client c("127.0.0.1", child.port);
+      c.set_connection_timeout(1);
+      c.set_read_timeout(5);
+      const Reply s = post(c, "/api/session", json{{"handle", handle}});
+      if (s.status != 200) return;
+      const std::string token = s.body["session"];
+      for (int i = 0; !stop; ++i) {
+        const auto it = std::next(sizes.begin(), static_cast<long>(rng.index(sizes.size())));
+        json g = {{"model_id", it->first},
+                  {"right", pos(side_point(it->second, true, rng))},
+                  {"left", pos(side_point(it->second, false, rng))},
+                  {"label", static_cast<int>(rng.index(2))},
+                  {"display_to_submit_seconds", rng.uniform(1.0, 20.0)},
+                  {"request_id", request_id(a, i)}};
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          attempted.push_back({handle, g["request_id"], g});
+        }
+        json body = g;
+        body["session"] = token;
+        const Reply r = post(c, "/api/grasps", body);
+        if (r.status == 200) {
+          std::lock_guard<std::mutex> lock(mutex);
+          acked.insert({handle, g["request_id"]});
+          ++acked_count;
+        } else if (r.status == 0) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the server is gone
+        } else {
+          ADD_FAILURE() << r.status << " " << r.text;
+        }
+      }
+    });
+  }
+  // Kill mid-load: once a few hundred labels were acknowledged (or after 30 s).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (acked_count < 300 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(kill(child.pid, SIGKILL), 0);
+  int status = 0;
+  waitpid(child.pid, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  stop = true;
+  for (auto& t : clients) t.join();
+  ASSERT_GT(acked.size(), 50u);
+
+  // Every acknowledged label is in the file (read without the server).
+  std::set<std::pair<std::string, std::string>> stored;
+  {
+    data::GraspDatabase d(db, data::OpenOptions{.create = false});
+    for (const auto& g : d.grasps({.include_flagged = true, .model_id = {}}))
+      stored.insert({g.annotator_handle, g.request_id.value_or("")});
+    EXPECT_EQ(static_cast<std::size_t>(d.count_grasps(true)), stored.size());  // no doubles
+  }
+  std::size_t missing = 0;
+  for (const auto& k : acked) missing += stored.count(k) ? 0 : 1;
+  EXPECT_EQ(missing, 0u) << "of " << acked.size() << " acknowledged labels";
+  EXPECT_LE(stored.size(), attempted.size());
+  std::printf("[ kill ] %zu submits, %zu acknowledged, %zu stored at the SIGKILL\n",
+              attempted.size(), acked.size(), stored.size());
+
+  // Restart; every client retries everything it ever sent: nothing doubles.
+  Child again = start_server(db, dir.path("models"));
+  ASSERT_GT(again.port, 0);
+  httplib::Client c("127.0.0.1", again.port);
+  std::map<std::string, std::string> tokens;
+  std::size_t replays = 0;
+  for (const Attempt& at : attempted) {
+    if (!tokens.count(at.handle))
+      tokens[at.handle] = post(c, "/api/session", json{{"handle", at.handle}}).body["session"];
+    json body = at.body;
+    body["session"] = tokens[at.handle];
+    const Reply r = post(c, "/api/grasps", body);
+    ASSERT_EQ(r.status, 200) << r.text;
+    if (acked.count({at.handle, at.request_id})) {
+      EXPECT_FALSE(r.body["inserted"].get<bool>()) << at.request_id;
+    }
+    replays += r.body["inserted"].get<bool>() ? 0 : 1;
+  }
+  EXPECT_GE(replays, acked.size());
+  {
+    data::GraspDatabase d(db, data::OpenOptions{.create = false});
+    EXPECT_EQ(static_cast<std::size_t>(d.count_grasps(true)), attempted.size());
+  }
+  // SIGTERM: a clean stop.
+  ASSERT_EQ(kill(again.pid, SIGTERM), 0);
+  waitpid(again.pid, &status, 0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+}
+
+}  // namespace
+}  // namespace prehend::serve::test
