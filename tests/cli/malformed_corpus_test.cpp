@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/test_support.h"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,17 +29,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using RunResult = prehend::test::CommandResult;
+using prehend::test::slurp;
 
 class MalformedCorpus : public ::testing::Test {
  protected:
@@ -59,31 +52,11 @@ class MalformedCorpus : public ::testing::Test {
     return path(name);
   }
 
-  // Runs `timeout 60 prehend ARGS...`, stdout and stderr into files.
+  // Runs `timeout 60 prehend ARGS...`, stdout and stderr captured.
   static RunResult prehend(const std::vector<std::string>& args) {
-    static int counter = 0;
-    const fs::path out = *dir_ / ("run" + std::to_string(counter) + ".out");
-    const fs::path err = *dir_ / ("run" + std::to_string(counter++) + ".err");
-    std::vector<std::string> argv = {"timeout", "60", PREHEND_BIN};
+    std::vector<std::string> argv = {PREHEND_BIN};
     argv.insert(argv.end(), args.begin(), args.end());
-    const pid_t pid = fork();
-    if (pid == 0) {
-      std::FILE* o = std::freopen(out.c_str(), "w", stdout);
-      std::FILE* e = std::freopen(err.c_str(), "w", stderr);
-      if (!o || !e) _exit(127);
-      std::vector<char*> cargv;
-      for (std::string& a : argv) cargv.push_back(a.data());
-      cargv.push_back(nullptr);
-      execvp(cargv[0], cargv.data());
-      _exit(127);
-    }
-    RunResult run;
-    int status = 0;
-    if (pid > 0 && waitpid(pid, &status, 0) == pid && WIFEXITED(status))
-      run.exit_code = WEXITSTATUS(status);
-    run.out = slurp(out);
-    run.err = slurp(err);
-    return run;
+    return prehend::test::run_command(argv, *dir_);
   }
 
   // Exit 2, one line on stderr, which names the file.

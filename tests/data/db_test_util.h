@@ -1,6 +1,7 @@
 // Helpers for the data tests: a fresh temporary database path, a model record, a grasp.
 #pragma once
 
+#include "support/test_support.h"
 #include "prehend/data/grasp_database.h"
 
 #include <gtest/gtest.h>
@@ -10,21 +11,9 @@
 
 namespace prehend::data::test {
 
-/// A path in a fresh temporary folder named after the running test; removed at destruction.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("prehend_data_" + std::string(info->test_suite_name()) + "_" + info->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  ~TempDir() { std::filesystem::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
- private:
-  std::filesystem::path dir_;
+/// A fresh temporary folder named after the running test; removed at destruction.
+struct TempDir : prehend::test::TempDir {
+  TempDir() : prehend::test::TempDir("prehend_data_") {}
 };
 
 inline ModelRecord model_record(const std::string& name, double size_m = 1.0,

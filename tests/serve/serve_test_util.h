@@ -3,6 +3,7 @@
 // boxes (whose geometry the tests know exactly).
 #pragma once
 
+#include "support/test_support.h"
 #include "prehend/data/grasp_database.h"
 #include "prehend/geometry/primitives.h"
 #include "prehend/geometry/random.h"
@@ -27,20 +28,8 @@ namespace prehend::serve::test {
 using nlohmann::json;
 
 /// A fresh temporary folder named after the running test; removed at destruction.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           ("prehend_serve_" + std::string(info->test_suite_name()) + "_" + info->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  ~TempDir() { std::filesystem::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
- private:
-  std::filesystem::path dir_;
+struct TempDir : prehend::test::TempDir {
+  TempDir() : prehend::test::TempDir("prehend_serve_") {}
 };
 
 /// The boxes the tests serve, centred at the origin (canonical frame = file frame), metres.
