@@ -21,7 +21,8 @@ struct InfoArgs {
   bool json = false;
 };
 
-nlohmann::ordered_json describe(const io::Model& model, const geometry::Frame& frame) {
+nlohmann::ordered_json describe(const io::Model& model, const geometry::Frame& frame,
+                                const geometry::CanonicalOptions& canonical) {
   using json = nlohmann::ordered_json;
   json out;
   out["model"] = model.path;
@@ -35,7 +36,7 @@ nlohmann::ordered_json describe(const io::Model& model, const geometry::Frame& f
   const std::vector<geometry::Vec3>& points =
       model.kind == io::ModelKind::Mesh ? model.mesh.vertices : model.cloud.points;
   const geometry::BoundingBox box = geometry::bounding_box(points);
-  const geometry::CanonicalTransform to_canonical = geometry::canonical_transform(frame, box);
+  const geometry::CanonicalTransform to_canonical = geometry::canonical_transform(frame, box, canonical);
   out["bbox"] = to_json(box);
 
   if (model.kind == io::ModelKind::Mesh) {
@@ -64,6 +65,7 @@ nlohmann::ordered_json describe(const io::Model& model, const geometry::Frame& f
       out["inertia_per_density"] = inertia;
     }
     out["canonical"] = {
+        {"scale", to_canonical.scale},
         {"centroid", to_json(to_canonical.point_to_canonical(mp.centroid_m))},
         {"bbox", to_json(geometry::bounding_box(geometry::transformed(mesh, to_canonical).vertices))}};
   } else {
@@ -77,6 +79,7 @@ nlohmann::ordered_json describe(const io::Model& model, const geometry::Frame& f
     out["centroid"] = to_json(mean);
     out["centroid_of"] = "points";
     out["canonical"] = {
+        {"scale", to_canonical.scale},
         {"centroid", to_json(to_canonical.point_to_canonical(mean))},
         {"bbox", to_json(geometry::bounding_box(geometry::transformed(cloud, to_canonical).points))}};
   }
@@ -122,7 +125,7 @@ void add_info_command(CLI::App& app) {
   command->callback([args] {
     const geometry::Frame model_frame = frame(args->model);
     const io::Model model = io::read_model(args->model.path, read_options(args->model));
-    const nlohmann::ordered_json d = describe(model, model_frame);
+    const nlohmann::ordered_json d = describe(model, model_frame, canonical_options(args->model));
     if (args->json)
       std::cout << d.dump(2) << "\n";
     else

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   prehend::cli::add_info_command(app);
   prehend::cli::add_db_command(app);
   prehend::cli::add_serve_command(app);
+  prehend::cli::add_synth_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -19,6 +19,9 @@ void add_model_options(CLI::App& command, ModelArgs& args) {
   command.add_option("--deflection", args.deflection_rel,
                      "CAD tessellation: chordal deflection relative to the bounding-box diagonal")
       ->capture_default_str();
+  command.add_flag("--fit-box", args.fit_box,
+                   "seed 000's pre-processing: scale the canonical model into a 0.5 m box "
+                   "(off: real size matters for the hands' spread)");
 }
 
 io::ReadOptions read_options(const ModelArgs& args) {
@@ -36,6 +39,16 @@ io::ReadOptions read_options(const ModelArgs& args) {
 geometry::Frame frame(const ModelArgs& args) {
   return geometry::make_frame(geometry::parse_axis(args.up, "--up"),
                               geometry::parse_axis(args.front, "--front"));
+}
+
+}  // namespace prehend::cli
+
+namespace prehend::cli {
+
+geometry::CanonicalOptions canonical_options(const ModelArgs& args) {
+  geometry::CanonicalOptions options;
+  options.fit_to_box = args.fit_box;
+  return options;
 }
 
 }  // namespace prehend::cli

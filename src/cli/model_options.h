@@ -18,14 +18,17 @@ struct ModelArgs {
   std::string up = "+y";
   std::string front = "+z";
   double deflection_rel = 1e-3;
+  bool fit_box = false;  // seed 000's pre-processing: scale into a 0.5 m box (canonical frame only)
 };
 
-/// Adds MODEL (positional, required) and --unit, --up, --front, --deflection to `command`.
+/// Adds MODEL (positional, required) and --unit, --up, --front, --deflection, --fit-box.
 void add_model_options(CLI::App& command, ModelArgs& args);
 
 /// The io options the arguments ask for; throws InputError for a bad unit.
 io::ReadOptions read_options(const ModelArgs& args);
 /// The frame --up and --front describe; throws InputError naming the option.
 geometry::Frame frame(const ModelArgs& args);
+/// The canonical-frame options the arguments ask for (--fit-box).
+geometry::CanonicalOptions canonical_options(const ModelArgs& args);
 
 }  // namespace prehend::cli
