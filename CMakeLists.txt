@@ -85,3 +85,23 @@ target_link_libraries(prehend_serve
   PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_link_libraries(prehend PRIVATE prehend::serve)
 target_compile_definitions(prehend PRIVATE PREHEND_DEFAULT_WEB_DIR="${CMAKE_SOURCE_DIR}/web/dist")
+
+# Grasp mechanics for seed 001 (docs/grasp-mechanics.md): Qhull's reentrant C API, only in
+# src/robot/wrench_hull.cpp (its C++ wrapper does not build as C++20).
+find_library(QHULL_R_LIBRARY qhull_r REQUIRED)
+find_path(QHULL_R_INCLUDE_DIR libqhull_r/qhull_ra.h REQUIRED)
+add_library(qhull_r UNKNOWN IMPORTED)
+set_target_properties(qhull_r PROPERTIES IMPORTED_LOCATION ${QHULL_R_LIBRARY}
+                      INTERFACE_INCLUDE_DIRECTORIES ${QHULL_R_INCLUDE_DIR})
+prehend_module(robot)
+target_link_libraries(prehend_robot PUBLIC prehend::geometry PRIVATE qhull_r)
+
+# The synthetic object catalogue (docs/synth.md): parametric Open CASCADE solids.
+prehend_module(synth)
+target_include_directories(prehend_synth SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_compile_options(prehend_synth PRIVATE -Wno-deprecated-declarations)
+target_link_libraries(prehend_synth
+  PUBLIC prehend::io prehend::geometry
+  PRIVATE nlohmann_json::nlohmann_json TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo
+          TKTopAlgo TKMesh TKPrim TKBO TKFillet TKShHealing TKXSBase TKSTEP TKSTEPBase TKSTEPAttr)
+target_link_libraries(prehend PRIVATE prehend::synth)

@@ -55,3 +55,10 @@ if(PREHEND_NODE)
 else()
   message(WARNING "node not found: the browser test web_annotate_browser is not registered (scripts/install-deps)")
 endif()
+prehend_tests(robot prehend::robot)
+prehend_tests(synth prehend::synth prehend::io prehend::geometry nlohmann_json::nlohmann_json
+              TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKMesh TKPrim
+              TKBO TKFillet TKShHealing)
+target_include_directories(prehend_synth_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_compile_options(prehend_synth_tests PRIVATE -Wno-deprecated-declarations)
+add_dependencies(prehend_synth_tests prehend)

@@ -14,4 +14,7 @@ void add_db_command(CLI::App& app);
 /// Adds `prehend serve` (src/cli/serve.cpp): the crowdsourcing server.
 void add_serve_command(CLI::App& app);
 
+/// Adds `prehend synth objects` (src/cli/synth.cpp): the synthetic object catalogue.
+void add_synth_command(CLI::App& app);
+
 }  // namespace prehend::cli
