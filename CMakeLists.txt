@@ -58,7 +58,7 @@ target_link_libraries(prehend_features PUBLIC prehend::geometry)
 
 find_package(SQLite3 REQUIRED)
 prehend_module(data)
-target_link_libraries(prehend_data PUBLIC prehend::features PRIVATE SQLite::SQLite3)
+target_link_libraries(prehend_data PUBLIC prehend::features nlohmann_json::nlohmann_json PRIVATE SQLite::SQLite3)
 
 file(GLOB_RECURSE PREHEND_CLI_SRC CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(prehend ${PREHEND_CLI_SRC})

@@ -7,6 +7,7 @@
 #include "prehend/data/grasp_database.h"
 #include "prehend/data/model_file.h"
 #include "prehend/data/sha256.h"
+#include "prehend/data/stats_json.h"
 #include "prehend/error.h"
 #include "prehend/geometry/frame.h"
 #include "prehend/geometry/mass_properties.h"
@@ -66,47 +67,6 @@ void add_model(const AddModelArgs& args) {
   for (const std::string& w : r.warnings)
     std::cerr << "prehend: " << args.model.path << ": warning: " << w << "\n";
   std::cout << "added model " << r.id << " (" << r.name << ") to " << args.db << "\n";
-}
-
-nlohmann::json stats_json(const data::DatabaseStats& st) {
-  using nlohmann::json;
-  json out;
-  out["models"] = st.models;
-  out["annotators"] = st.annotators;
-  out["labels"] = {{"good", st.good},
-                   {"bad", st.bad},
-                   {"flagged", st.flagged},
-                   {"total", st.good + st.bad + st.flagged}};
-  out["region_labels"] = st.region_labels;
-  out["mean_seconds"] = st.mean_seconds;
-  json models = json::array();
-  for (const auto& m : st.per_model)
-    models.push_back({{"id", m.model_id},
-                      {"name", m.name},
-                      {"good", m.good},
-                      {"bad", m.bad},
-                      {"flagged", m.flagged},
-                      {"drawn", m.drawn},
-                      {"region_labels", m.region_labels}});
-  out["per_model"] = models;
-  json annotators = json::array();
-  for (const auto& a : st.per_annotator)
-    annotators.push_back({{"id", a.annotator_id},
-                          {"handle", a.handle},
-                          {"careless", a.careless ? json(*a.careless) : json(nullptr)},
-                          {"good", a.good},
-                          {"bad", a.bad},
-                          {"flagged", a.flagged},
-                          {"mean_seconds", a.mean_seconds}});
-  out["per_annotator"] = annotators;
-  const data::Agreement& ag = st.agreement;
-  out["agreement"] = {{"tolerance_rel", ag.tolerance_rel},
-                      {"label_pairs", ag.label_pairs},
-                      {"agreeing", ag.agreeing},
-                      {"groups", ag.groups},
-                      {"rate", ag.rate},
-                      {"kappa", ag.kappa ? json(*ag.kappa) : json(nullptr)}};
-  return out;
 }
 
 void print_stats(const data::DatabaseStats& st) {
@@ -178,7 +138,7 @@ void add_db_command(CLI::App& app) {
     c->callback([args] {
       const data::DatabaseStats st = open_existing(args->db).stats(args->tolerance);
       if (args->json)
-        std::cout << stats_json(st).dump(2) << "\n";
+        std::cout << data::stats_json(st).dump(2) << "\n";
       else
         print_stats(st);
     });

@@ -7,6 +7,7 @@
 #include "prehend/data/grasp_database.h"
 #include "prehend/data/model_file.h"
 #include "prehend/data/sha256.h"
+#include "prehend/data/stats_json.h"
 #include "prehend/error.h"
 #include "prehend/features/pair_features.h"
 #include "prehend/geometry/random.h"
@@ -539,49 +540,13 @@ struct Server::Impl {
 
   void admin_stats(const httplib::Request& req, httplib::Response& res) {
     check_admin(req);
-    const data::DatabaseStats st = db->stats();
-    json per_model = json::array();
-    for (const auto& m : st.per_model)
-      per_model.push_back({{"id", m.model_id},
-                           {"name", m.name},
-                           {"good", m.good},
-                           {"bad", m.bad},
-                           {"flagged", m.flagged},
-                           {"drawn", m.drawn},
-                           {"region_labels", m.region_labels},
-                           {"served", models.count(m.model_id) > 0}});
-    json per_annotator = json::array();
-    for (const auto& a : st.per_annotator)
-      per_annotator.push_back({{"id", a.annotator_id},
-                               {"handle", a.handle},
-                               {"good", a.good},
-                               {"bad", a.bad},
-                               {"flagged", a.flagged},
-                               {"mean_seconds", a.mean_seconds}});
-    std::size_t live_sessions = 0;
+    json out = data::stats_json(db->stats());
+    for (json& m : out["per_model"]) m["served"] = models.count(m["id"].get<std::int64_t>()) > 0;
     {
       std::lock_guard<std::mutex> lock(state_mutex);
-      live_sessions = sessions.size();
+      out["sessions"] = sessions.size();
     }
-    send_json(res, 200,
-              {{"models", st.models},
-               {"annotators", st.annotators},
-               {"sessions", live_sessions},
-               {"labels",
-                {{"good", st.good},
-                 {"bad", st.bad},
-                 {"flagged", st.flagged},
-                 {"total", st.good + st.bad + st.flagged}}},
-               {"region_labels", st.region_labels},
-               {"mean_seconds", st.mean_seconds},
-               {"agreement",
-                {{"label_pairs", st.agreement.label_pairs},
-                 {"agreeing", st.agreement.agreeing},
-                 {"groups", st.agreement.groups},
-                 {"rate", st.agreement.rate},
-                 {"kappa", st.agreement.kappa ? json(*st.agreement.kappa) : json(nullptr)}}},
-               {"per_model", per_model},
-               {"per_annotator", per_annotator}});
+    send_json(res, 200, out);
   }
 
   void admin_export(const httplib::Request& req, httplib::Response& res) {

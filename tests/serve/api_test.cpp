@@ -320,6 +320,12 @@ TEST_F(ServeApi, AdminNeedsTheBearerToken) {
   const Reply stats = get(c, "/api/admin/stats", auth);
   ASSERT_EQ(stats.status, 200);
   EXPECT_EQ(stats.body["labels"]["total"], 1);
+  // The layout of `prehend db stats --json` (data::stats_json) plus what only the server knows.
+  ASSERT_FALSE(stats.body["per_model"].empty());
+  EXPECT_TRUE(stats.body["per_model"][0]["served"].get<bool>());
+  EXPECT_FALSE(stats.body["per_annotator"].empty());
+  EXPECT_TRUE(stats.body["agreement"].contains("tolerance_rel"));
+  EXPECT_GE(stats.body["sessions"].get<int>(), 1);
   const Reply csv = get(c, "/api/admin/export?format=csv", auth);
   ASSERT_EQ(csv.status, 200);
   EXPECT_NE(csv.text.find("box_a,dave"), std::string::npos) << csv.text;
