@@ -93,8 +93,31 @@ void BM_Sample10k_100k(benchmark::State& state) {
   report(state, model);
 }
 
+// Repair of a 1,000,000-triangle soup (every triangle its own three vertices) with every third
+// triangle flipped: welding, topology, orientation.
+void BM_Repair_Soup1M(benchmark::State& state) {
+  const geometry::TriangleMesh welded = geometry::make_torus(0.2, 0.05, 1000, 500);
+  geometry::TriangleMesh soup;
+  for (std::size_t t = 0; t < welded.num_triangles(); ++t) {
+    const auto& tri = welded.triangles[t];
+    const auto base = static_cast<std::int32_t>(soup.vertices.size());
+    for (int k = 0; k < 3; ++k) soup.vertices.push_back(welded.vertices[tri[k]]);
+    soup.triangles.push_back(t % 3 == 0 ? geometry::Triangle{base, base + 2, base + 1}
+                                        : geometry::Triangle{base, base + 1, base + 2});
+  }
+  for (auto _ : state) {
+    state.PauseTiming();
+    geometry::TriangleMesh mesh = soup;
+    state.ResumeTiming();
+    const geometry::RepairReport report = geometry::repair(mesh);
+    if (!report.closed) state.SkipWithError("the repaired torus is not closed");
+  }
+  state.counters["triangles"] = static_cast<double>(soup.num_triangles());
+}
+
 }  // namespace
 
+BENCHMARK(BM_Repair_Soup1M)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_ReadMassSample_Stl100k)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadMassSample_Stl100k_BlueNoise)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReadMassSample_StepHousing)->Unit(benchmark::kMillisecond);

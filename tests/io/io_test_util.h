@@ -3,6 +3,7 @@
 #pragma once
 
 #include "prehend/geometry/mesh.h"
+#include "support/test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -17,22 +18,12 @@
 
 namespace prehend::io::test {
 
-/// A fresh folder under the system temp dir, removed with everything in it on destruction.
-class TempDir {
+/// A fresh folder for one test (support/test_support.h), with a writer for raw bytes.
+class TempDir : public prehend::test::TempDir {
  public:
-  TempDir() {
-    std::string templ = (std::filesystem::temp_directory_path() / "prehend-io-XXXXXX").string();
-    if (!mkdtemp(templ.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = templ;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
+  TempDir() : prehend::test::TempDir("prehend_io_") {}
 
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::string file(const std::string& name) const { return prehend::test::TempDir::path(name); }
   /// Writes `bytes` to `name` in the folder and returns its path.
   std::string write(const std::string& name, const std::string& bytes) const {
     const std::string p = file(name);
@@ -40,10 +31,7 @@ class TempDir {
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     return p;
   }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
+  const std::filesystem::path& path() const { return dir(); }
 };
 
 /// Appends the little-endian bytes of `value`.

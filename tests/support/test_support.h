@@ -16,15 +16,17 @@
 
 namespace prehend::test {
 
-/// A fresh temporary folder named `prefix` + the running test's suite and name; removed at
-/// destruction.
+/// A fresh temporary folder named `prefix` + the running test's suite and name (+ process id and
+/// a counter); removed at destruction.
 class TempDir {
  public:
   explicit TempDir(const std::string& prefix) {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     const std::string name =
         info ? std::string(info->test_suite_name()) + "_" + info->name() : std::string("suite");
-    dir_ = std::filesystem::temp_directory_path() / (prefix + name + "_" + std::to_string(getpid()));
+    static int counter = 0;  // two folders in one test stay apart
+    dir_ = std::filesystem::temp_directory_path() /
+           (prefix + name + "_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
