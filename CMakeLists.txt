@@ -105,3 +105,31 @@ target_link_libraries(prehend_synth
   PRIVATE nlohmann_json::nlohmann_json TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo
           TKTopAlgo TKMesh TKPrim TKBO TKFillet TKShHealing TKXSBase TKSTEP TKSTEPBase TKSTEPAttr)
 target_link_libraries(prehend PRIVATE prehend::synth)
+
+# ---- body (issue 4 annotator, issue 9 comfort): anthropometry of the lifting person ----------
+prehend_module(body)
+target_link_libraries(prehend_body PUBLIC prehend::geometry)
+target_link_libraries(prehend_synth PUBLIC prehend::body prehend::data prehend::features)
+
+# ---- learn (issue 5): classifiers and model files. OpenCV ml, LIBSVM and XGBoost stay inside
+# src/learn; callers see learn::Classifier. Debian's libopencv-ml-dev has no CMake package.
+find_path(OPENCV_INCLUDE_DIR opencv2/ml.hpp PATH_SUFFIXES opencv4 REQUIRED)
+find_library(OPENCV_ML_LIBRARY opencv_ml REQUIRED)
+find_library(OPENCV_CORE_LIBRARY opencv_core REQUIRED)
+find_path(LIBSVM_INCLUDE_DIR svm.h PATH_SUFFIXES libsvm REQUIRED)
+find_library(LIBSVM_LIBRARY svm REQUIRED)
+# Debian's XGBoost CMake package names /usr/bin/xgboost, which libxgboost-dev does not ship.
+find_path(XGBOOST_INCLUDE_DIR xgboost/c_api.h REQUIRED)
+find_library(XGBOOST_LIBRARY xgboost REQUIRED)
+prehend_module(learn)
+target_include_directories(prehend_learn SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR} ${LIBSVM_INCLUDE_DIR} ${XGBOOST_INCLUDE_DIR})
+target_link_libraries(prehend_learn
+  PUBLIC prehend::geometry Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE ${OPENCV_ML_LIBRARY} ${OPENCV_CORE_LIBRARY} ${LIBSVM_LIBRARY} ${XGBOOST_LIBRARY} prehend::data)
+target_link_libraries(prehend PRIVATE prehend::learn)
+
+
+# ---- robot additions (issue 8): NLopt for the hand configuration -----------------------------
+find_package(NLopt REQUIRED)
+target_link_libraries(prehend_robot PUBLIC prehend::learn PRIVATE NLopt::nlopt)
+target_link_libraries(prehend PRIVATE prehend::robot)

@@ -62,3 +62,4 @@ prehend_tests(synth prehend::synth prehend::io prehend::geometry nlohmann_json::
 target_include_directories(prehend_synth_tests SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_compile_options(prehend_synth_tests PRIVATE -Wno-deprecated-declarations)
 add_dependencies(prehend_synth_tests prehend)
+prehend_tests(body prehend::body)

@@ -1,0 +1,131 @@
+// The versioned JSON envelope of every trained model (docs/model-file.md).
+#include "prehend/learn/model_file.h"
+
+#include "prehend/data/sha256.h"
+#include "prehend/error.h"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace prehend::learn {
+namespace {
+
+using nlohmann::json;
+
+// The field `key` of `j` as T; a missing or mistyped field is an InputError naming the file.
+template <class T>
+T field(const json& j, const char* key, const std::string& path) {
+  const auto it = j.find(key);
+  if (it == j.end()) throw InputError(path, std::string("not a Prehend model file: no \"") + key + "\" field");
+  try {
+    return it->get<T>();
+  } catch (const json::exception&) {
+    throw InputError(path, std::string("not a Prehend model file: field \"") + key + "\" has the wrong type");
+  }
+}
+
+}  // namespace
+
+std::string training_set_sha256(const Matrix& X, std::span<const int> y) {
+  // Rows as text with shortest round-trip doubles: independent of storage order and padding.
+  std::ostringstream out;
+  out.precision(17);
+  out << X.rows() << 'x' << X.cols() << '\n';
+  for (Eigen::Index r = 0; r < X.rows(); ++r) {
+    for (Eigen::Index c = 0; c < X.cols(); ++c) out << X(r, c) << ',';
+    out << (static_cast<std::size_t>(r) < y.size() ? y[r] : -1) << '\n';
+  }
+  return data::sha256_hex(out.str());
+}
+
+void write_model_envelope(const std::string& path, const ModelEnvelope& e) {
+  json j = json::object();
+  j["format"] = "prehend-model";
+  j["format_version"] = e.format_version;
+  j["kind"] = e.kind;
+  j["classifier"] = e.classifier;
+  j["params"] = e.params;
+  j["feature_definition"] = e.feature_definition;
+  j["feature_names"] = e.feature_names;
+  j["training"] = {{"rows", e.training_rows}, {"sha256", e.training_sha256}};
+  j["metrics"] = e.metrics;
+  j["created_by"] = e.created_by;
+  j["payload"] = e.payload;
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path, "cannot write the model file");
+    out << j.dump(1) << '\n';
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw InputError(path, "cannot write the model file (disk full?)");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(path, "cannot write the model file");
+  }
+}
+
+ModelEnvelope read_model_envelope(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open the model file");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& err) {
+    throw InputError(path, "not a Prehend model file: corrupt or truncated JSON at byte " +
+                               std::to_string(err.byte));
+  }
+  if (!j.is_object() || j.value("format", std::string()) != "prehend-model")
+    throw InputError(path, "not a Prehend model file (no \"format\": \"prehend-model\")");
+  ModelEnvelope e;
+  e.format_version = field<int>(j, "format_version", path);
+  if (e.format_version > kModelFormatVersion)
+    throw InputError(path, "model file format version " + std::to_string(e.format_version) +
+                               " is newer than this build reads (" +
+                               std::to_string(kModelFormatVersion) + "): update Prehend");
+  if (e.format_version < 1) throw InputError(path, "model file format version must be at least 1");
+  e.kind = field<std::string>(j, "kind", path);
+  e.classifier = field<std::string>(j, "classifier", path);
+  e.params = field<json>(j, "params", path);
+  e.feature_definition = field<std::string>(j, "feature_definition", path);
+  e.feature_names = field<std::vector<std::string>>(j, "feature_names", path);
+  const json training = field<json>(j, "training", path);
+  e.training_rows = field<std::int64_t>(training, "rows", path);
+  e.training_sha256 = field<std::string>(training, "sha256", path);
+  e.metrics = field<json>(j, "metrics", path);
+  e.created_by = j.value("created_by", std::string());
+  e.payload = field<json>(j, "payload", path);
+  return e;
+}
+
+void save_classifier(const std::string& path, const Classifier& classifier, ModelEnvelope envelope) {
+  envelope.kind = "binary-classifier";
+  envelope.classifier = classifier.name();
+  envelope.params = classifier.params();
+  envelope.payload = classifier.save_payload();
+  write_model_envelope(path, envelope);
+}
+
+LoadedClassifier load_classifier(const std::string& path) {
+  LoadedClassifier loaded;
+  loaded.envelope = read_model_envelope(path);
+  if (loaded.envelope.kind != "binary-classifier")
+    throw InputError(path, "model file holds a \"" + loaded.envelope.kind +
+                               "\" model, not a binary classifier");
+  try {
+    loaded.classifier = make_classifier(loaded.envelope.classifier, loaded.envelope.params);
+    loaded.classifier->load_payload(loaded.envelope.payload);
+  } catch (const InputError& err) {
+    throw InputError(path, err.what());
+  } catch (const nlohmann::json::exception& err) {
+    throw InputError(path, std::string("model payload unusable: ") + err.what());
+  }
+  return loaded;
+}
+
+}  // namespace prehend::learn
