@@ -53,6 +53,9 @@ target_link_libraries(prehend_io
   PRIVATE assimp::assimp TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo
           TKMesh TKShHealing TKXSBase TKSTEP TKSTEPBase TKSTEPAttr TKSTEP209 TKIGES TKBO TKPrim)
 
+target_link_libraries(prehend_io PUBLIC nlohmann_json::nlohmann_json)
+target_compile_definitions(prehend_io PRIVATE PREHEND_WEB_DIST_DIR="${CMAKE_SOURCE_DIR}/web/dist")
+
 prehend_module(features)
 target_link_libraries(prehend_features PUBLIC prehend::geometry)
 

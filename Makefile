@@ -17,7 +17,7 @@ build: configure web
 
 # The web pages (three.js, bundled by esbuild) into web/dist, served by `prehend serve`. npm ci
 # runs only when the lock file changed, the bundle only when a source changed.
-WEB_SRC := $(wildcard web/src/* web/pages/*) web/build.mjs web/package.json
+WEB_SRC := $(wildcard web/src/* web/pages/* web/views/*) web/build.mjs web/package.json
 web: web/dist/index.html
 
 web/node_modules/.package-lock.json: web/package-lock.json | deps

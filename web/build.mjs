@@ -20,6 +20,20 @@ await esbuild.build({
   target: ['es2020'],
   logLevel: 'warning',
 });
+// Report views (web/views/<name>.js): one self-contained script each, which the C++ report
+// writers inline into a single HTML file with the data (include/prehend/io/html_report.h).
+const views = readdirSync(join(here, 'views')).filter((f) => f.endsWith('.js') && !f.startsWith('_'));
+if (views.length > 0) {
+  await esbuild.build({
+    entryPoints: views.map((f) => join(here, 'views', f)),
+    outdir: join(out, 'views'),
+    bundle: true,
+    format: 'iife',
+    minify: true,
+    target: ['es2020'],
+    logLevel: 'warning',
+  });
+}
 for (const f of readdirSync(join(here, 'pages'))) cpSync(join(here, 'pages', f), join(out, f));
 cpSync(join(here, 'src', 'style.css'), join(out, 'assets', 'style.css'));
 console.log(`built ${out}`);
