@@ -69,6 +69,19 @@ target_compile_options(prehend PRIVATE ${PREHEND_WARNINGS})
 target_link_libraries(prehend PRIVATE prehend::io prehend::geometry nlohmann_json::nlohmann_json CLI11::CLI11)
 target_link_libraries(prehend PRIVATE prehend::data prehend::features)
 
+# ---- PCL 1.13 as a reference for SHOT (issue 7): used only by tests/pcl and bench/ ----------
+# Not find_package(PCL): Debian's PCLConfig.cmake loads VTK, whose MPI target needs the C
+# language. SHOTEstimationOMP is a header template: OpenMP makes it multi-threaded.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_path(PCL_REFERENCE_INCLUDE_DIR pcl/features/shot_omp.h PATH_SUFFIXES pcl-1.13 REQUIRED)
+add_library(prehend_pcl_reference INTERFACE)
+target_include_directories(prehend_pcl_reference SYSTEM INTERFACE ${PCL_REFERENCE_INCLUDE_DIR})
+foreach(_pcl_lib pcl_features pcl_search pcl_kdtree pcl_common flann_cpp lz4)
+  find_library(PCL_REFERENCE_${_pcl_lib} ${_pcl_lib} REQUIRED)
+  target_link_libraries(prehend_pcl_reference INTERFACE ${PCL_REFERENCE_${_pcl_lib}})
+endforeach()
+target_link_libraries(prehend_pcl_reference INTERFACE OpenMP::OpenMP_CXX Eigen3::Eigen)
+
 if(PREHEND_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -134,5 +147,54 @@ target_link_libraries(prehend PRIVATE prehend::learn)
 
 # ---- robot additions (issue 8): NLopt for the hand configuration -----------------------------
 find_package(NLopt REQUIRED)
-target_link_libraries(prehend_robot PUBLIC prehend::learn PRIVATE NLopt::nlopt)
+target_link_libraries(prehend_robot PRIVATE NLopt::nlopt)  # the ELM is our own on Eigen: no learn
 target_link_libraries(prehend PRIVATE prehend::robot)
+
+# ---- twohand (issue 6): two-hand grasp prediction, its PNG picture (libpng) ------------------
+find_package(PNG REQUIRED)
+prehend_module(twohand)
+target_link_libraries(prehend_twohand
+  PUBLIC prehend::learn prehend::features prehend::geometry prehend::io prehend::body
+  PRIVATE PNG::PNG nlohmann_json::nlohmann_json)
+target_link_libraries(prehend PRIVATE prehend::twohand)
+target_compile_definitions(prehend PRIVATE
+  PREHEND_DEFAULT_MODEL_FILE="${CMAKE_SOURCE_DIR}/models/default.model.json")
+
+# ---- recognize (issue 7 part 2): seed 001's categories and graspable components ---------------
+prehend_module(recognize)
+target_include_directories(prehend_recognize SYSTEM PRIVATE ${OPENCV_INCLUDE_DIR} ${LIBSVM_INCLUDE_DIR})
+target_link_libraries(prehend_recognize
+  PUBLIC prehend::features prehend::geometry prehend::learn nlohmann_json::nlohmann_json
+  PRIVATE ${OPENCV_ML_LIBRARY} ${OPENCV_CORE_LIBRARY} ${LIBSVM_LIBRARY})
+target_link_libraries(prehend PRIVATE prehend::recognize)
+
+# ---- comfort (issue 9) ----
+# Comfort of two-hand grasps (docs/comfort.md): arm kinematics (NLopt BOBYQA), RULA, ISO 11064-4,
+# LUBA wrist bands, NIOSH lifting index.
+prehend_module(comfort)
+target_link_libraries(prehend_comfort PUBLIC prehend::body prehend::geometry nlohmann_json::nlohmann_json
+                      PRIVATE NLopt::nlopt)
+target_link_libraries(prehend PRIVATE prehend::comfort)
+
+# ---- batch (issue 10) ----
+# prehend batch over a parts catalogue (docs/batch.md): worker threads, and MPI ranks under
+# mpirun/srun when Open MPI is found. The project enables only CXX, and FindMPI's C component
+# needs the C language: the CXX component without the deprecated C++ bindings gives the same
+# C API (libmpi) to C++ code.
+prehend_module(batch)
+target_link_libraries(prehend_batch
+  PUBLIC prehend::twohand prehend::learn prehend::io prehend::geometry nlohmann_json::nlohmann_json
+  PRIVATE prehend::data)
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  target_compile_definitions(prehend_batch PRIVATE PREHEND_HAVE_MPI)
+  target_link_libraries(prehend_batch PRIVATE MPI::MPI_CXX)
+  find_program(PREHEND_MPIEXEC NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+  if(TARGET prehend_batch_tests AND PREHEND_MPIEXEC)  # tests/ is read before this section
+    target_compile_definitions(prehend_batch_tests PRIVATE PREHEND_MPIEXEC="${PREHEND_MPIEXEC}")
+  endif()
+else()
+  message(STATUS "MPI not found: prehend batch runs with threads only (scripts/install-deps installs Open MPI)")
+endif()
+target_link_libraries(prehend PRIVATE prehend::batch)

@@ -4,7 +4,7 @@ BUILD ?= build
 ASAN  ?= build-asan
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build run test test-asan bench format clean web
+.PHONY: deps configure build run test test-asan bench format clean web dataset dataset-update default-model
 
 deps:
 	@scripts/install-deps
@@ -26,11 +26,12 @@ web/node_modules/.package-lock.json: web/package-lock.json | deps
 web/dist/index.html: web/node_modules/.package-lock.json $(WEB_SRC)
 	cd web && npm run build
 
+# The main job: the top 5 two-hand grasps on the bundled part with the bundled model
+# (models/default.model.json, trained on the synthetic crowd), as a table, JSON, viewer, picture.
 run: build
 	@mkdir -p out
-	$(BUILD)/bin/prehend info examples/housing.step
-	@$(BUILD)/bin/prehend info examples/housing.step --json > out/info.json
-	@echo "wrote out/info.json"
+	$(BUILD)/bin/prehend predict examples/housing.step --json out/predict.json --html out/predict.html --png out/predict.png
+	@echo "wrote out/predict.json, out/predict.html (open it in a browser) and out/predict.png"
 
 # The whole suite, then the parsers' malformed-input corpus again under ASan + UBSan.
 test: build test-asan
@@ -45,6 +46,28 @@ test-asan: configure
 bench: build
 	@scripts/fetch-test-models
 	$(BUILD)/bin/prehend_bench --benchmark_counters_tabular=true
+	scripts/bench-batch $(BUILD)
+
+# The bundled default two-hand model (issue 5, docs/learning.md): the classifier with the best
+# by-object F1 among those with by-object precision >= 0.95 (else the best precision), trained
+# on the bundled synthetic crowd; its evaluation reports go to docs/default-model-*.json.
+CROWD_DB ?= data/synthetic/crowd.db
+default-model: build
+	@# The selection rule (--classifier best) picks random-forest (by-object precision 0.926 vs
+	@# XGBoost's 0.906, neither reaches 0.95), but its file is 6 MB and it scores 4M pairs in 34 s
+	@# here against XGBoost's 5 s: the bundled model is the runner-up, XGBoost (docs/learning.md).
+	$(BUILD)/bin/prehend train --db $(CROWD_DB) --classifier xgboost --seed 1 --out models/default.model.json
+	$(BUILD)/bin/prehend evaluate --db $(CROWD_DB) --protocol by-object --repeats 5 --seed 1 --no-analysis --json docs/default-model-by-object.json
+	$(BUILD)/bin/prehend evaluate --db $(CROWD_DB) --protocol paper --seed 1 --json docs/default-model-paper.json
+
+# The bundled synthetic dataset (data/synthetic, docs/annotator.md): `dataset` rebuilds it from
+# its seeds in a temporary folder and compares every file byte for byte with the bundled copy;
+# `dataset-update` rewrites the bundled copy (after a change to the generators or the crowd).
+dataset: build
+	@scripts/synthetic-dataset check $(BUILD)/bin/prehend
+
+dataset-update: build
+	@scripts/synthetic-dataset update $(BUILD)/bin/prehend
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')

@@ -5,3 +5,17 @@ target_compile_options(prehend_bench PRIVATE ${PREHEND_WARNINGS})
 target_compile_definitions(prehend_bench PRIVATE PREHEND_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   PREHEND_TEST_CACHE="${CMAKE_SOURCE_DIR}/.cache/test-models")
 target_link_libraries(prehend_bench PRIVATE prehend::io prehend::geometry benchmark::benchmark)
+# SHOT against PCL 1.13 side by side (issue 7, bench/shot_bench.cpp; the PCL adapter lives in tests/pcl).
+target_include_directories(prehend_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(prehend_bench PRIVATE prehend::features prehend_pcl_reference)
+# Robot grasp planning (issue 8, bench/robot_bench.cpp): triplet search, hand configuration, ELM,
+# and the studies behind docs/barrett-hand.md on the synthetic catalogue's handles.
+target_link_libraries(prehend_bench PRIVATE prehend::robot prehend::synth)
+# Classifiers against WEKA 3.6 (issue 5, bench/learn_bench.cpp): the WEKA runner is
+# tests/support/weka.h, which uses GoogleTest's scratch-folder helper.
+find_package(GTest REQUIRED)
+target_link_libraries(prehend_bench PRIVATE prehend::learn GTest::gtest)
+# Comfort of a two-hand grasp (issue 9, bench/comfort_bench.cpp).
+target_link_libraries(prehend_bench PRIVATE prehend::comfort)
+# Two-hand prediction on ~4M pairs per classifier against WEKA (issue 6, bench/predict_bench.cpp).
+target_link_libraries(prehend_bench PRIVATE prehend::twohand)

@@ -55,7 +55,8 @@ if(PREHEND_NODE)
 else()
   message(WARNING "node not found: the browser test web_annotate_browser is not registered (scripts/install-deps)")
 endif()
-prehend_tests(robot prehend::robot)
+prehend_tests(robot prehend::robot prehend::io prehend::geometry nlohmann_json::nlohmann_json)
+add_dependencies(prehend_robot_tests prehend)  # plan-hand CLI tests run the executable
 prehend_tests(synth prehend::synth prehend::io prehend::geometry nlohmann_json::nlohmann_json
               TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKMesh TKPrim
               TKBO TKFillet TKShHealing)
@@ -63,3 +64,36 @@ target_include_directories(prehend_synth_tests SYSTEM PRIVATE ${OpenCASCADE_INCL
 target_compile_options(prehend_synth_tests PRIVATE -Wno-deprecated-declarations)
 add_dependencies(prehend_synth_tests prehend)
 prehend_tests(body prehend::body)
+# The bundled synthetic dataset's crowd (data/synthetic, docs/annotator.md): relabelling the
+# bundled objects from the recipe's seed gives crowd.db and crowd.csv byte for byte.
+add_test(NAME synthetic_dataset_crowd
+         COMMAND ${CMAKE_SOURCE_DIR}/scripts/synthetic-dataset check-crowd $<TARGET_FILE:prehend>)
+set_tests_properties(synthetic_dataset_crowd PROPERTIES TIMEOUT 600)
+prehend_tests(comfort prehend::comfort prehend::body nlohmann_json::nlohmann_json)
+add_dependencies(prehend_comfort_tests prehend)
+prehend_tests(learn prehend::learn prehend::data nlohmann_json::nlohmann_json)
+add_dependencies(prehend_learn_tests prehend)
+
+# ---- PCL comparison (issue 7) ----------------------------------------------------------------
+# Our SHOT against PCL 1.13's SHOTEstimationOMP (docs/shot.md); PCL is used only here and in
+# bench/. Its own executable so that PCL's heavy headers stay out of the module tests. Debian's
+# PCLConfig.cmake pulls in VTK, whose MPI target needs the C language: the target prehend::pcl
+# (top-level CMakeLists.txt) takes the four PCL libraries directly instead.
+add_executable(prehend_pcl_tests ${CMAKE_CURRENT_SOURCE_DIR}/pcl/shot_pcl_test.cpp)
+target_include_directories(prehend_pcl_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(prehend_pcl_tests PRIVATE ${PREHEND_WARNINGS})
+target_link_libraries(prehend_pcl_tests PRIVATE GTest::gtest_main prehend::features prehend_pcl_reference)
+gtest_discover_tests(prehend_pcl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# ---- twohand (issue 6): prediction, picture, report, and `prehend predict` end to end ---------
+prehend_tests(twohand prehend::twohand prehend::learn prehend::features prehend::geometry
+              prehend::io nlohmann_json::nlohmann_json)
+add_dependencies(prehend_twohand_tests prehend)
+prehend_tests(recognize prehend::recognize prehend::geometry prehend::io nlohmann_json::nlohmann_json)
+add_dependencies(prehend_recognize_tests prehend)
+
+# ---- batch (issue 10): the library in-process, and the command under mpirun -n 2 ----
+prehend_tests(batch prehend::batch prehend::twohand prehend::learn prehend::io prehend::geometry
+              nlohmann_json::nlohmann_json)
+add_dependencies(prehend_batch_tests prehend)
+# PREHEND_MPIEXEC (the mpirun test) is defined in the batch section of the top CMakeLists.txt.

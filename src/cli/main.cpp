@@ -24,6 +24,14 @@ int main(int argc, char** argv) {
   prehend::cli::add_db_command(app);
   prehend::cli::add_serve_command(app);
   prehend::cli::add_synth_command(app);
+  prehend::cli::add_recognize_commands(app);
+  prehend::cli::add_comfort_command(app);
+  prehend::cli::add_predict_command(app);
+  prehend::cli::add_describe_command(app);
+  prehend::cli::add_plan_hand_command(app);
+  prehend::cli::add_train_command(app);
+  prehend::cli::add_evaluate_command(app);
+  prehend::cli::add_batch_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

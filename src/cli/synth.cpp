@@ -1,22 +1,73 @@
 // prehend synth objects --out DIR [--count N] [--seed S]: the synthetic object catalogue
-// (docs/synth.md). Every object it writes is synthetic.
+// (docs/synth.md); prehend synth crowd: the simulated annotators (docs/annotator.md). Every
+// object and label they write is synthetic.
 #include "prehend/cli/commands.h"
 #include "prehend/error.h"
 #include "prehend/synth/catalogue.h"
+#include "prehend/synth/crowd.h"
 
 #include <iostream>
 #include <memory>
 
 namespace prehend::cli {
 
+namespace {
+
+// prehend synth crowd --objects DIR --db DB [--annotators N] [--labels N] [--seed S]: the
+// simulated crowd (docs/annotator.md) labels the objects of DIR into DB.
+void add_synth_crowd_command(CLI::App& synth_cmd) {
+  struct CrowdArgs {
+    std::string objects, db;
+    synth::CrowdOptions options;
+  };
+  auto args = std::make_shared<CrowdArgs>();
+  CLI::App* crowd = synth_cmd.add_subcommand(
+      "crowd", "simulated annotators label two-hand pairs on synthetic objects into a database");
+  crowd->add_option("--objects", args->objects, "folder written by 'prehend synth objects'")
+      ->required();
+  crowd->add_option("--db", args->db, "grasp database (created when missing)")->required();
+  crowd->add_option("--annotators", args->options.annotators, "simulated people")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000}))
+      ->capture_default_str();
+  crowd->add_option("--labels", args->options.labels, "labels to make")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{10000000}))
+      ->capture_default_str();
+  crowd->add_option("--seed", args->options.seed, "random seed of the crowd")->capture_default_str();
+  crowd->add_option("--careless", args->options.population.careless_share,
+                    "share of careless annotators")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  crowd->callback([args] {
+    // Bulk simulation: commits are not fsync'ed one by one (docs/database.md, "Opening").
+    data::OpenOptions open;
+    open.synchronous_full = false;
+    data::GraspDatabase db(args->db, open);
+    const auto models = synth::register_objects(db, args->objects, args->options);
+    const synth::CrowdReport r = synth::run_crowd(db, models, args->options);
+    std::cout << r.models << " synthetic models, " << r.annotators << " simulated annotators ("
+              << r.careless_annotators << " careless)\n"
+              << r.labels << " labels: " << r.good << " good, " << r.bad << " bad; "
+              << r.careless_labels << " by careless annotators; mean time " << r.mean_seconds
+              << " s\n"
+              << "noise-free judgement: " << r.truth_good << " good; labels agree with it: "
+              << r.agree_with_truth << " of " << r.labels << "\n"
+              << "written to " << args->db
+              << " (next: prehend db filter " << args->db << " --diligence 10)\n";
+  });
+}
+
+}  // namespace
+
 void add_synth_command(CLI::App& app) {
-  CLI::App* synth_cmd = app.add_subcommand("synth", "synthetic data: objects (docs/synth.md)");
+  CLI::App* synth_cmd = app.add_subcommand(
+      "synth", "synthetic data: objects (docs/synth.md), crowd (docs/annotator.md)");
   synth_cmd->require_subcommand(1);
 
   struct ObjectsArgs {
     std::string out;
     std::size_t count = synth::families().size();
     std::uint64_t seed = 1;
+    synth::TessellationOptions tessellation;
   };
   auto args = std::make_shared<ObjectsArgs>();
   CLI::App* objects = synth_cmd->add_subcommand(
@@ -25,10 +76,19 @@ void add_synth_command(CLI::App& app) {
   objects->add_option("--count", args->count, "number of objects; families are taken in turn")
       ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
   objects->add_option("--seed", args->seed, "random seed of the catalogue");
+  objects->add_option("--deflection", args->tessellation.deflection_rel,
+                      "STL chordal deflection, x bounding-box diagonal")
+      ->check(CLI::Range(1e-6, 0.1))
+      ->capture_default_str();
+  objects->add_option("--angular-deflection", args->tessellation.angular_deflection_rad,
+                      "STL angle between neighbouring facets, radians")
+      ->check(CLI::Range(0.01, 1.0))
+      ->capture_default_str();
   objects->callback([args] {
     synth::CatalogueOptions options;
     options.count = args->count;
     options.seed = args->seed;
+    options.tessellation = args->tessellation;
     const auto written = synth::write_catalogue(args->out, options);
     for (const auto& w : written)
       std::cout << w.spec.name << "  " << w.spec.family << "  " << w.triangles << " triangles ("
@@ -36,6 +96,8 @@ void add_synth_command(CLI::App& app) {
     std::cout << written.size() << " synthetic objects and manifest.json written to " << args->out
               << "\n";
   });
+
+  add_synth_crowd_command(*synth_cmd);
 }
 
 }  // namespace prehend::cli

@@ -108,7 +108,43 @@ struct DisjointSets {
   void unite(std::size_t a, std::size_t b) { parent[find(a)] = find(b); }
 };
 
+// The time to store: `given` when set (validated), else SQLite's current time.
+void bind_time(sql::Statement& s, int i, const std::string& given, const char* what) {
+  if (given.empty()) {
+    s.bind_null(i);
+    return;
+  }
+  if (!is_timestamp(given))
+    throw InputError(what, "a time must be ISO 8601 UTC (YYYY-MM-DDTHH:MM:SS[.fff]Z), got '" +
+                               given + "'");
+  s.bind(i, given);
+}
+
+#define PREHEND_NOW_SQL "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')"
+
 }  // namespace
+
+bool is_timestamp(const std::string& t) {
+  // YYYY-MM-DDTHH:MM:SS, then optionally '.' and 1-9 digits, then 'Z'.
+  const char* pattern = "dddd-dd-ddTdd:dd:dd";
+  const std::size_t n = std::char_traits<char>::length(pattern);
+  if (t.size() < n + 1 || t.back() != 'Z') return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool digit = std::isdigit(static_cast<unsigned char>(t[i])) != 0;
+    if (pattern[i] == 'd' ? !digit : t[i] != pattern[i]) return false;
+  }
+  const std::string fraction = t.substr(n, t.size() - n - 1);
+  if (!fraction.empty() &&
+      (fraction[0] != '.' || fraction.size() < 2 || fraction.size() > 10 ||
+       !std::all_of(fraction.begin() + 1, fraction.end(),
+                    [](unsigned char c) { return std::isdigit(c) != 0; })))
+    return false;
+  const int month = std::stoi(t.substr(5, 2)), day = std::stoi(t.substr(8, 2));
+  const int hour = std::stoi(t.substr(11, 2)), minute = std::stoi(t.substr(14, 2));
+  const int second = std::stoi(t.substr(17, 2));
+  return month >= 1 && month <= 12 && day >= 1 && day <= 31 && hour <= 23 && minute <= 59 &&
+         second <= 60;
+}
 
 const char* to_string(GraspSource source) {
   switch (source) {
@@ -173,14 +209,15 @@ struct GraspDatabase::Impl {
     sql::Statement s(db,
                      "INSERT INTO grasps (model_id, annotator_id, right_x, right_y, right_z, "
                      "right_nx, right_ny, right_nz, left_x, left_y, left_z, left_nx, left_ny, "
-                     "left_nz, label, seconds, source, request_id) VALUES "
-                     "(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?) "
-                     "ON CONFLICT (annotator_id, request_id) DO NOTHING");
+                     "left_nz, label, seconds, source, request_id, created_at) VALUES "
+                     "(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,coalesce(?19, " PREHEND_NOW_SQL "))"
+                     " ON CONFLICT (annotator_id, request_id) DO NOTHING");
     s.bind(1, g.model_id).bind(2, annotator_id);
     int i = 3;
     for (const Vec3* v : {&g.right.position_m, &n1, &g.left.position_m, &n2})
       for (int k = 0; k < 3; ++k) s.bind(i++, (*v)[k]);
     s.bind(15, g.label).bind(16, g.seconds).bind(17, to_string(g.source)).bind(18, g.request_id);
+    bind_time(s, 19, g.created_at, where.c_str());
     s.run();
     if (sqlite3_changes(db.get()) == 1) return {sqlite3_last_insert_rowid(db.get()), true};
     sql::Statement q(db, "SELECT id FROM grasps WHERE annotator_id = ? AND request_id = ?");
@@ -270,12 +307,13 @@ std::int64_t GraspDatabase::add_model(const ModelRecord& m) {
   }
   sql::Statement s(impl_->db,
                    "INSERT INTO models (name, file, content_sha256, transform, unit, family, "
-                   "synthetic, centroid_x, centroid_y, centroid_z, size_m) "
-                   "VALUES (?,?,?,?,?,?,?,?,?,?,?)");
+                   "synthetic, centroid_x, centroid_y, centroid_z, size_m, added_at) "
+                   "VALUES (?,?,?,?,?,?,?,?,?,?,?,coalesce(?12, " PREHEND_NOW_SQL "))");
   s.bind(1, m.name).bind(2, m.file).bind(3, hash).bind(4, format_transform(m.T_canonical_input));
   s.bind(5, m.unit).bind(6, m.family).bind(7, m.synthetic ? 1 : 0);
   s.bind(8, m.centroid_m.x()).bind(9, m.centroid_m.y()).bind(10, m.centroid_m.z());
   s.bind(11, m.size_m);
+  bind_time(s, 12, m.added_at, m.name.c_str());
   s.run();
   const std::int64_t id = sqlite3_last_insert_rowid(impl_->db.get());
   tx.commit();
@@ -311,19 +349,21 @@ std::vector<ModelRecord> GraspDatabase::models() {
 }
 
 std::int64_t GraspDatabase::add_or_get_annotator(const std::string& handle,
-                                                 std::optional<bool> careless) {
+                                                 std::optional<bool> careless,
+                                                 const std::string& created_at) {
   std::lock_guard lock(mutex_);
   if (!printable_handle(handle))
     throw InputError("annotator", "a handle must be 1-64 printable characters");
   sql::Transaction tx(impl_->db);
   sql::Statement s(impl_->db,
-                   "INSERT INTO annotators (handle, careless) VALUES (?, ?) "
-                   "ON CONFLICT (handle) DO NOTHING");
+                   "INSERT INTO annotators (handle, careless, created_at) VALUES "
+                   "(?, ?, coalesce(?3, " PREHEND_NOW_SQL ")) ON CONFLICT (handle) DO NOTHING");
   s.bind(1, handle);
   if (careless)
     s.bind(2, *careless ? 1 : 0);
   else
     s.bind_null(2);
+  bind_time(s, 3, created_at, "annotator");
   s.run();
   sql::Statement q(impl_->db, "SELECT id FROM annotators WHERE handle = ?");
   q.bind(1, handle);
@@ -395,6 +435,38 @@ std::int64_t GraspDatabase::add_region_labels(std::int64_t model_id, std::int64_
   }
   tx.commit();
   return static_cast<std::int64_t>(labels.size());
+}
+
+void GraspDatabase::add_synthetic_truth(const std::vector<SyntheticTruth>& truth) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction tx(impl_->db);
+  sql::Statement s(impl_->db,
+                   "INSERT INTO synthetic_truth (grasp_id, label, score) VALUES (?,?,?) "
+                   "ON CONFLICT (grasp_id) DO NOTHING");
+  for (const SyntheticTruth& t : truth) {
+    const std::string where = "synthetic truth of grasp " + std::to_string(t.grasp_id);
+    if (!impl_->exists("grasps", t.grasp_id)) throw InputError(where, "no such grasp");
+    if (t.label != 0 && t.label != 1)
+      throw InputError(where, "label must be 0 or 1, got " + std::to_string(t.label));
+    if (!(t.score >= 0.0 && t.score <= 1.0))
+      throw InputError(where, "score must lie in [0, 1], got " + std::to_string(t.score));
+    s.reset();
+    s.bind(1, t.grasp_id).bind(2, t.label).bind(3, t.score);
+    s.run();
+    if (sqlite3_changes(impl_->db.get()) != 1)
+      throw InputError(where, "the grasp already has a stored judgement");
+  }
+  tx.commit();
+}
+
+std::vector<SyntheticTruth> GraspDatabase::synthetic_truth() {
+  std::lock_guard lock(mutex_);
+  sql::Statement s(impl_->db,
+                   "SELECT grasp_id, label, score FROM synthetic_truth ORDER BY grasp_id");
+  std::vector<SyntheticTruth> out;
+  while (s.step())
+    out.push_back({s.column_int(0), static_cast<int>(s.column_int(1)), s.column_double(2)});
+  return out;
 }
 
 std::vector<GraspRecord> GraspDatabase::grasps(const GraspQuery& query) {
@@ -653,9 +725,10 @@ std::int64_t GraspDatabase::draw_model(geometry::Random& rng, const DrawOptions&
   if (options.record) {
     sql::Statement s(db,
                      "INSERT INTO draws (model_id, drawn, last_drawn_at) VALUES "
-                     "(?, 1, strftime('%Y-%m-%dT%H:%M:%fZ', 'now')) ON CONFLICT (model_id) DO "
+                     "(?, 1, coalesce(?2, " PREHEND_NOW_SQL ")) ON CONFLICT (model_id) DO "
                      "UPDATE SET drawn = drawn + 1, last_drawn_at = excluded.last_drawn_at");
     s.bind(1, ids[pick]);
+    bind_time(s, 2, options.drawn_at, "draw");
     s.run();
   }
   tx.commit();

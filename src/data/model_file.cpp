@@ -24,6 +24,7 @@ ModelFile read_model_file(const std::string& path, const ModelFileOptions& optio
   record.unit = model.unit;
   record.family = options.family;
   record.synthetic = options.synthetic;
+  record.added_at = options.added_at;
   // The stored transform takes file coordinates (in the file's unit) to canonical metres.
   const Eigen::Affine3d T = to_canonical.T_canonical_input * Eigen::Scaling(model.metres_per_unit);
   for (int r = 0; r < 4; ++r)

@@ -73,13 +73,23 @@ CREATE TABLE draws (
 );
 )sql";
 
+// Version 3: the noise-free judgement behind each synthetic label (prehend synth crowd,
+// docs/annotator.md), for evaluating classifiers against the simulated annotators' model.
+const char* const kV3 = R"sql(
+CREATE TABLE synthetic_truth (
+  grasp_id INTEGER PRIMARY KEY REFERENCES grasps (id),
+  label    INTEGER NOT NULL CHECK (label IN (0, 1)),
+  score    REAL NOT NULL CHECK (score >= 0 AND score <= 1)
+);
+)sql";
+
 #undef PREHEND_NOW
 
 }  // namespace
 
 const std::vector<std::string>& migrations() {
-  static const std::vector<std::string> all = {kV1, kV2};
-  static_assert(kSchemaVersion == 2, "add the migration for the new version here");
+  static const std::vector<std::string> all = {kV1, kV2, kV3};
+  static_assert(kSchemaVersion == 3, "add the migration for the new version here");
   return all;
 }
 

@@ -63,4 +63,24 @@ void write_stl_ascii(const geometry::TriangleMesh& mesh, const std::string& path
   if (!out) throw InputError(path, "write failed");
 }
 
+void write_ply_points(const geometry::PointCloud& cloud, const std::vector<std::uint8_t>& rgb,
+                      const std::string& path) {
+  PREHEND_CHECK(rgb.size() == 3 * cloud.size(), "one RGB triple per point");
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw InputError(path, "cannot open for writing");
+  const bool normals = cloud.has_normals();
+  out << "ply\nformat ascii 1.0\ncomment written by prehend\nelement vertex " << cloud.size()
+      << "\nproperty float x\nproperty float y\nproperty float z\n";
+  if (normals) out << "property float nx\nproperty float ny\nproperty float nz\n";
+  out << "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
+  out << std::setprecision(9);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const auto& p = cloud.points[i];
+    out << p.x() << ' ' << p.y() << ' ' << p.z();
+    if (normals) out << ' ' << cloud.normals[i].x() << ' ' << cloud.normals[i].y() << ' ' << cloud.normals[i].z();
+    out << ' ' << int(rgb[3 * i]) << ' ' << int(rgb[3 * i + 1]) << ' ' << int(rgb[3 * i + 2]) << '\n';
+  }
+  if (!out) throw InputError(path, "write failed");
+}
+
 }  // namespace prehend::io

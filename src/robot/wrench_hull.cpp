@@ -72,16 +72,59 @@ std::vector<Wrench> primitive_wrenches(std::span<const Contact> contacts,
   PREHEND_CHECK(friction.mu >= 0, "mu must be non-negative");
   const int m = friction.mu > 0 ? options.cone_edges : 1;
   std::vector<Wrench> w;
-  w.reserve(contacts.size() * m);
+  w.reserve(contacts.size() * (m + 2));
+  // The plane through three contacts, for contact_plane_edges.
+  Vec3 plane_normal = Vec3::Zero();
+  if (options.contact_plane_edges && contacts.size() == 3 && friction.mu > 0) {
+    const Vec3 z = (contacts[1].position_m - contacts[0].position_m)
+                       .cross(contacts[2].position_m - contacts[0].position_m);
+    if (z.norm() > 1e-12) plane_normal = z.normalized();
+  }
+  const double alpha = std::atan(friction.mu);
   for (const Contact& c : contacts) {
     const Vec3 n = c.normal_out.normalized();
     Vec3 t1, t2;
     tangent_basis(n, t1, t2);
     const Vec3 r = (c.position_m - options.centroid_m) / options.torque_length_m;
-    for (int k = 0; k < m; ++k) {
-      const double theta = 2 * std::numbers::pi * k / m;
+    // Edge angles about the normal in (t1, t2): m evenly spaced, or, with contact_plane_edges
+    // and a cone the contact plane cuts, the two in-plane edges plus m more spread evenly over
+    // the two arcs they split the cone's rim into, at least one inside each arc (so that the
+    // plane is no face of the pyramid and the in-plane cut lies in its interior).
+    std::vector<double> angles;
+    const double two_pi = 2 * std::numbers::pi;
+    bool cut = false;
+    if (plane_normal != Vec3::Zero()) {
+      // The cone about a = -n cut by the plane through its apex (as in force_closure.cpp): with
+      // a = a_p + a_z z, cut iff |a_z| < sin(alpha); edges cos(t) u +- sin(t) v, u = a_p/|a_p|,
+      // v = z x u, cos t = cos(alpha) / |a_p|.
+      const Vec3 a = -n;
+      const double a_z = a.dot(plane_normal);
+      if (std::abs(a_z) < std::sin(alpha)) {
+        cut = true;
+        const Vec3 a_p = a - a_z * plane_normal;
+        const Vec3 u = a_p.normalized(), v = plane_normal.cross(u);
+        const double cos_t = std::min(1.0, std::cos(alpha) / a_p.norm());
+        const double sin_t = std::sqrt(std::max(0.0, 1 - cos_t * cos_t));
+        double theta[2];
+        for (int e = 0; e < 2; ++e) {
+          const Vec3 d = cos_t * u + (e == 0 ? -sin_t : sin_t) * v;
+          const Vec3 tangential = d / d.dot(a) - a;  // unit normal part, tangential mu
+          theta[e] = std::atan2(tangential.dot(t2), tangential.dot(t1));
+        }
+        const double arc1 = std::fmod(theta[1] - theta[0] + 2 * two_pi, two_pi);
+        const int k1 = std::clamp(static_cast<int>(std::lround(m * arc1 / two_pi)), 1, m - 1);
+        const int k2 = m - k1;
+        angles = {theta[0], theta[1]};
+        for (int k = 1; k <= k1; ++k) angles.push_back(theta[0] + arc1 * k / (k1 + 1));
+        for (int k = 1; k <= k2; ++k) angles.push_back(theta[1] + (two_pi - arc1) * k / (k2 + 1));
+      }
+    }
+    if (!cut) {
+      for (int k = 0; k < m; ++k) angles.push_back(two_pi * k / m);
+    }
+    for (double theta : angles) {
       // Pushing inwards (-n) with unit normal force and tangential force mu: an edge of the
-      // true cone, so the m-sided pyramid is inscribed in it.
+      // true cone, so the pyramid is inscribed in it.
       const Vec3 f = -n + friction.mu * (std::cos(theta) * t1 + std::sin(theta) * t2);
       Wrench wr;
       wr << f, r.cross(f);

@@ -160,6 +160,28 @@ std::vector<ObjectSpec> draw_catalogue(const CatalogueOptions& options) {
     const std::uint64_t object_seed = rng.bits();
     specs.push_back(draw_object(f[i % f.size()], object_seed, static_cast<int>(i)));
   }
+  if (options.scaled_copies == 0) return specs;
+  if (options.count == 0) throw InputError("scaled copies", "the catalogue has no objects to copy");
+  if (!(options.scale_min > 0.0 && options.scale_min <= options.scale_max))
+    throw InputError("scaled copies", "the scale range must satisfy 0 < min <= max");
+  // The copies draw from the same generator after the originals, which therefore do not change.
+  std::vector<std::size_t> order(options.count);
+  for (std::size_t j = 0; j < options.scaled_copies; ++j) {
+    const std::size_t k = j % options.count;
+    if (k == 0)  // a fresh permutation of the originals: no repetition while objects are left
+      for (std::size_t i = 0; i < order.size(); ++i) {
+        order[i] = i;
+        std::swap(order[i], order[rng.index(i + 1)]);
+      }
+    ObjectSpec copy = specs[order[k]];
+    copy.scaled_from = copy.name;
+    copy.scale = std::round(rng.uniform(options.scale_min, options.scale_max) * 1e3) / 1e3;
+    if (copy.scale <= 0.0) copy.scale = options.scale_min;
+    char name[64];
+    std::snprintf(name, sizeof name, "%s_%03zu", copy.family.c_str(), options.count + j);
+    copy.name = name;
+    specs.push_back(std::move(copy));
+  }
   return specs;
 }
 
@@ -179,6 +201,7 @@ std::vector<WrittenObject> write_catalogue(const std::string& dir,
       "not real CAD models.";
   manifest["seed"] = options.seed;
   manifest["count"] = options.count;
+  manifest["scaled_copies"] = options.scaled_copies;
   manifest["units"] = "m";
   manifest["frame"] = "y up, front +z, resting on y = 0";
   manifest["labels"] = {part_label_name(PartLabel::Body), part_label_name(PartLabel::Handle)};
@@ -215,6 +238,9 @@ std::vector<WrittenObject> write_catalogue(const std::string& dir,
         {{"name", spec.name},
          {"family", spec.family},
          {"parameters", params},
+         {"scale", spec.scale},
+         {"scaled_from",
+          spec.scaled_from.empty() ? nlohmann::json(nullptr) : nlohmann::json(spec.scaled_from)},
          {"step", w.step_file},
          {"stl", w.stl_file},
          {"labels", w.labels_file},

@@ -17,6 +17,7 @@
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCone.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
+#include <BRepPrimAPI_MakePrism.hxx>
 #include <BRepPrimAPI_MakeRevol.hxx>
 #include <BRepPrimAPI_MakeTorus.hxx>
 #include <BRep_Builder.hxx>
@@ -35,6 +36,7 @@
 #include <gp_Circ.hxx>
 #include <gp_Pnt.hxx>
 #include <gp_Trsf.hxx>
+#include <gp_Vec.hxx>
 
 #include <cmath>
 #include <functional>
@@ -153,6 +155,49 @@ const std::map<std::string, std::vector<Range>>& family_ranges() {
         {"teeth", 12, 25, true},
         {"tooth_depth_ratio", 0.08, 0.12},
         {"bore_ratio", 0.15, 0.30}}},
+      // Lying flat along x: two stiles along x, rungs along z between them.
+      {"ladder",
+       {{"length_m", 1.2, 2.4},
+        {"width_m", 0.36, 0.48},
+        {"stile_depth_m", 0.060, 0.085},
+        {"stile_thickness_m", 0.022, 0.030},
+        {"stile_edge_radius_m", 0.002, 0.004},
+        {"rung_radius_m", 0.012, 0.016},
+        {"rung_spacing_m", 0.25, 0.30}}},
+      // Blade in the xy plane along +x (teeth down, on y = 0), closed handle at the heel.
+      {"saw",
+       {{"blade_length_m", 0.35, 0.55},
+        {"blade_thickness_m", 0.0008, 0.0012},
+        {"heel_ratio", 0.70, 0.85},
+        {"toe_ratio", 0.40, 0.55},
+        {"handle_length_m", 0.11, 0.14},
+        {"handle_height_m", 0.11, 0.14},
+        {"handle_thickness_m", 0.020, 0.028},
+        {"grip_width_m", 0.022, 0.030},
+        {"hole_width_m", 0.025, 0.035},
+        {"hole_height_ratio", 0.55, 0.65}}},
+      // Lying flat (pivot axis y), jaws to +x, the two handles spreading to -x.
+      {"pliers",
+       {{"handle_length_m", 0.10, 0.15},
+        {"handle_width_m", 0.012, 0.016},
+        {"thickness_m", 0.010, 0.014},
+        {"spread_rad", 0.06, 0.12},
+        {"handle_gap_m", 0.002, 0.004},
+        {"pivot_radius_m", 0.008, 0.012},
+        {"jaw_length_m", 0.04, 0.07},
+        {"jaw_width_m", 0.016, 0.022},
+        {"tip_ratio", 0.25, 0.40}}},
+      // Standing on its tyre, axle along z: tyre (torus), rim, spokes, hub with a bore.
+      {"wheel",
+       {{"radius_m", 0.10, 0.20},
+        {"tyre_ratio", 0.15, 0.25},
+        {"rim_thickness_m", 0.003, 0.006},
+        {"hub_radius_m", 0.020, 0.035},
+        {"hub_length_m", 0.04, 0.08},
+        {"bore_radius_m", 0.006, 0.012},
+        {"spokes", 4, 7, true},
+        {"spoke_width_m", 0.012, 0.020},
+        {"spoke_thickness_m", 0.006, 0.010}}},
   };
   return ranges;
 }
@@ -237,6 +282,16 @@ bool vertical_edge(const TopoDS_Edge& e) {
   const gp_Pnt p = BRep_Tool::Pnt(v1), q = BRep_Tool::Pnt(v2);
   return std::abs(p.X() - q.X()) < 1e-9 && std::abs(p.Z() - q.Z()) < 1e-9 &&
          std::abs(p.Y() - q.Y()) > 1e-9;
+}
+
+// A straight edge parallel to z (both vertices at the same x and y).
+bool z_edge(const TopoDS_Edge& e) {
+  TopoDS_Vertex v1, v2;
+  TopExp::Vertices(e, v1, v2);
+  if (v1.IsNull() || v2.IsNull()) return false;
+  const gp_Pnt p = BRep_Tool::Pnt(v1), q = BRep_Tool::Pnt(v2);
+  return std::abs(p.X() - q.X()) < 1e-9 && std::abs(p.Y() - q.Y()) < 1e-9 &&
+         std::abs(p.Z() - q.Z()) > 1e-9;
 }
 
 // A circular edge about the y axis at height y_m.
@@ -503,6 +558,165 @@ LabelledSolid drill(const ObjectSpec& s) {
   return fuse(d, grip);
 }
 
+// `s` moved by `trsf` (a rigid motion or a uniform scale), with its handle faces and regions.
+LabelledSolid transformed(const LabelledSolid& s, const gp_Trsf& trsf) {
+  BRepBuilderAPI_Transform op(s.shape, trsf, true);
+  LabelledSolid out = finish(op, s, nullptr, "transform");
+  for (BoundingBox& region : out.handle_regions) {
+    BoundingBox moved;
+    for (int corner = 0; corner < 8; ++corner) {
+      gp_Pnt p((corner & 1) ? region.max.x() : region.min.x(),
+               (corner & 2) ? region.max.y() : region.min.y(),
+               (corner & 4) ? region.max.z() : region.min.z());
+      p.Transform(trsf);
+      moved.extend(Vec3(p.X(), p.Y(), p.Z()));
+    }
+    region = moved;
+  }
+  return out;
+}
+
+LabelledSolid translated(const LabelledSolid& s, Vec3 offset) {
+  gp_Trsf t;
+  t.SetTranslation(gp_Vec(offset.x(), offset.y(), offset.z()));
+  return transformed(s, t);
+}
+
+// The closed planar polygon `outline` swept along `extrusion`.
+TopoDS_Shape prism(const std::vector<Vec3>& outline, Vec3 extrusion) {
+  BRepBuilderAPI_MakePolygon polygon;
+  for (const Vec3& p : outline) polygon.Add(gp_Pnt(p.x(), p.y(), p.z()));
+  polygon.Close();
+  const TopoDS_Face face = BRepBuilderAPI_MakeFace(polygon.Wire(), true).Face();
+  BRepPrimAPI_MakePrism op(face, gp_Vec(extrusion.x(), extrusion.y(), extrusion.z()));
+  PREHEND_CHECK(op.IsDone(), "prism");
+  return op.Shape();
+}
+
+// A ladder lying flat along x. The stiles are the graspable part: they run the whole length, so
+// two hands can take them at any spread about the balance point, and a ladder is carried by its
+// rails; the rungs sit at fixed places and are the part one climbs on.
+LabelledSolid ladder(const ObjectSpec& s) {
+  const double len = s.param("length_m"), w = s.param("width_m"), d = s.param("stile_depth_m");
+  const double t = s.param("stile_thickness_m"), rr = s.param("rung_radius_m");
+  const double spacing = s.param("rung_spacing_m");
+  // A stile is rounded before it is labelled: its fillet faces are stile too.
+  const auto stile = [&](double z0) {
+    const Vec3 lo(-len / 2, 0, z0), hi(len / 2, d, z0 + t);
+    const auto rounded =
+        fillet(primitive(box(lo, hi), false), s.param("stile_edge_radius_m"), any_edge);
+    auto st = primitive(rounded.shape, true);
+    st.handle_regions = {box_of(lo, hi)};
+    return st;
+  };
+  // The rungs, centred on the length, each sunk half a stile deep into both stiles.
+  const int rungs = static_cast<int>(std::floor(len / spacing));
+  TopoDS_Compound rung_compound;
+  BRep_Builder builder;
+  builder.MakeCompound(rung_compound);
+  for (int k = 0; k < rungs; ++k) {
+    const double x = (k - (rungs - 1) / 2.0) * spacing;
+    builder.Add(rung_compound, cylinder(Vec3(x, d / 2, -w / 2 + t / 2), gp::DZ(), rr, w - t));
+  }
+  auto l = fuse(stile(-w / 2), primitive(rung_compound, false));
+  return fuse(l, stile(w / 2 - t));
+}
+
+// A hand saw: a tapered blade and a closed handle at its heel with a rounded hand hole. The
+// handle (its outside and the hole's walls) is graspable.
+LabelledSolid saw(const ObjectSpec& s) {
+  const double bl = s.param("blade_length_m"), bt = s.param("blade_thickness_m");
+  const double hl = s.param("handle_length_m"), hh = s.param("handle_height_m");
+  const double ht = s.param("handle_thickness_m"), grip = s.param("grip_width_m");
+  const double hw = s.param("hole_width_m"), hole_h = s.param("hole_height_ratio") * hh;
+  const double heel = s.param("heel_ratio") * hh, toe = s.param("toe_ratio") * heel;
+  const double y0 = 0.006;  // the handle sits a little above the teeth line (y = 0)
+  // The blade enters the handle ahead of the hand hole; the whole saw is centred on x = 0.
+  const double insert = grip + hw + 0.3 * (hl - grip - hw);
+  const double x0 = -(insert + bl) / 2;
+  const Vec3 lo(x0, y0, -ht / 2), hi(x0 + hl, y0 + hh, ht / 2);
+  // Handle and hole are rounded at their corners before they are labelled.
+  auto handle =
+      primitive(fillet(primitive(box(lo, hi), false), 0.15 * std::min(hl, hh), z_edge).shape, true);
+  handle.handle_regions = {box_of(lo, hi)};
+  const double yc = y0 + 0.55 * hh;
+  const auto hole_box = primitive(box(Vec3(x0 + grip, yc - hole_h / 2, -ht / 2 - 0.01),
+                                      Vec3(x0 + grip + hw, yc + hole_h / 2, ht / 2 + 0.01)),
+                                  false);
+  handle = cut(handle, primitive(fillet(hole_box, 0.45 * hw, z_edge).shape, true));
+  const double xb = x0 + insert;
+  const auto blade = primitive(prism({Vec3(xb, 0, -bt / 2), Vec3(xb + bl, 0, -bt / 2),
+                                      Vec3(xb + bl, toe, -bt / 2), Vec3(xb, heel, -bt / 2)},
+                                     Vec3(0, 0, bt)),
+                               false);
+  return fuse(handle, blade);
+}
+
+// Pliers lying flat, closed: a pivot, a tapered nose split into two jaws, and two rounded
+// handles spreading from the pivot. The handles are graspable.
+LabelledSolid pliers(const ObjectSpec& s) {
+  const double hl = s.param("handle_length_m"), hw = s.param("handle_width_m");
+  const double t = s.param("thickness_m"), spread = s.param("spread_rad");
+  const double gap = s.param("handle_gap_m"), rp = s.param("pivot_radius_m");
+  const double jl = s.param("jaw_length_m"), jw = s.param("jaw_width_m");
+  const double tip = s.param("tip_ratio") * jw;
+  // Jaws and handles are thinner than the pivot (no coplanar faces in the fuses).
+  auto p = primitive(cylinder_y(0, rp, t), false);
+  const double jy0 = 0.15 * t, jy1 = 0.85 * t;
+  p = fuse(p, primitive(prism({Vec3(0, jy0, -jw / 2), Vec3(0, jy0, jw / 2), Vec3(jl, jy0, tip / 2),
+                               Vec3(jl, jy0, -tip / 2)},
+                              Vec3(0, jy1 - jy0, 0)),
+                        false));
+  p = cut(p, primitive(box(Vec3(rp, -0.01, -0.0004), Vec3(jl + 0.01, t + 0.01, 0.0004)), false));
+  for (const double side : {1.0, -1.0}) {
+    // Along -x from the pivot's centre, just off the centre line, turned outwards by `spread`.
+    const double z0 = side > 0 ? gap / 2 : -gap / 2 - hw;
+    gp_Trsf turn;
+    turn.SetRotation(gp_Ax1(gp::Origin(), gp::DY()), side * spread);
+    const TopoDS_Shape bar =
+        BRepBuilderAPI_Transform(box(Vec3(-hl, 0.1 * t, z0), Vec3(0, 0.9 * t, z0 + hw)), turn, true)
+            .Shape();
+    const auto rounded = fillet(primitive(bar, false), 0.25 * std::min(hw, 0.8 * t), any_edge);
+    auto handle = primitive(rounded.shape, true);
+    handle.handle_regions = {bounds(rounded.shape)};
+    p = fuse(p, handle);
+  }
+  return translated(p, Vec3((hl * std::cos(spread) - jl) / 2, 0, 0));
+}
+
+// A wheel standing on its tyre, axle along z: a torus tyre on a rim, spokes, a hub with a bore.
+// The tyre is graspable (a wheel is carried by its tyre).
+LabelledSolid wheel(const ObjectSpec& s) {
+  const double r = s.param("radius_m"), tr = s.param("tyre_ratio") * r, r_tyre = r - tr;
+  const double ro = r_tyre - 0.3 * tr, ri = ro - s.param("rim_thickness_m");
+  const double rh = s.param("hub_radius_m"), hub_len = s.param("hub_length_m");
+  const double sw = s.param("spoke_width_m"), st = s.param("spoke_thickness_m");
+  const int spokes = static_cast<int>(std::lround(s.param("spokes")));
+  auto tyre =
+      primitive(BRepPrimAPI_MakeTorus(gp_Ax2(gp_Pnt(0, r, 0), gp::DZ()), r_tyre, tr).Shape(), true);
+  tyre.handle_regions = {box_of(Vec3(-r, 0, -tr), Vec3(r, 2 * r, tr))};
+  const double rim_half = 0.7 * tr;
+  auto w = primitive(cylinder(Vec3(0, r, -rim_half), gp::DZ(), ro, 2 * rim_half), false);
+  w = cut(w, primitive(cylinder(Vec3(0, r, -rim_half - 0.01), gp::DZ(), ri, 2 * rim_half + 0.02),
+                       false));
+  w = fuse(w, tyre);
+  w = fuse(w, primitive(cylinder(Vec3(0, r, -hub_len / 2), gp::DZ(), rh, hub_len), false));
+  TopoDS_Compound spoke_compound;
+  BRep_Builder builder;
+  builder.MakeCompound(spoke_compound);
+  for (int i = 0; i < spokes; ++i) {
+    const TopoDS_Shape spoke =
+        box(Vec3(0.5 * rh, r - sw / 2, -st / 2), Vec3((ri + ro) / 2, r + sw / 2, st / 2));
+    gp_Trsf rot;
+    rot.SetRotation(gp_Ax1(gp_Pnt(0, r, 0), gp::DZ()), 2 * std::numbers::pi * (i + 0.25) / spokes);
+    builder.Add(spoke_compound, BRepBuilderAPI_Transform(spoke, rot, true).Shape());
+  }
+  w = fuse(w, primitive(spoke_compound, false));
+  return cut(w, primitive(cylinder(Vec3(0, r, -hub_len / 2 - 0.01), gp::DZ(),
+                                   s.param("bore_radius_m"), hub_len + 0.02),
+                          false));
+}
+
 using Builder = LabelledSolid (*)(const ObjectSpec&);
 const std::map<std::string, Builder>& builders() {
   static const std::map<std::string, Builder> b = {{"crate", crate},
@@ -520,7 +734,11 @@ const std::map<std::string, Builder>& builders() {
                                                    {"screwdriver", screwdriver},
                                                    {"bracket", bracket},
                                                    {"drill", drill},
-                                                   {"gear", gear}};
+                                                   {"gear", gear},
+                                                   {"ladder", ladder},
+                                                   {"saw", saw},
+                                                   {"pliers", pliers},
+                                                   {"wheel", wheel}};
   return b;
 }
 
@@ -528,8 +746,10 @@ const std::map<std::string, Builder>& builders() {
 
 const std::vector<std::string>& families() {
   static const std::vector<std::string> f = {
-      "crate",  "tote",   "drum",   "pipe",    "plate",       "beam",    "mug",   "bucket",
-      "hammer", "wrench", "bottle", "toolbox", "screwdriver", "bracket", "drill", "gear"};
+      "crate", "tote", "drum", "pipe", "plate", "beam", "mug", "bucket", "hammer", "wrench",
+      "bottle", "toolbox", "screwdriver", "bracket", "drill", "gear",
+      // Appended after the first 16, so that objects 0-15 of a catalogue keep their family.
+      "ladder", "saw", "pliers", "wheel"};
   return f;
 }
 
@@ -553,7 +773,14 @@ namespace detail {
 LabelledSolid build_solid(const ObjectSpec& spec) {
   const auto it = builders().find(spec.family);
   if (it == builders().end()) throw InputError("family", "unknown family '" + spec.family + "'");
-  return it->second(spec);
+  LabelledSolid solid = it->second(spec);
+  if (spec.scale == 1.0) return solid;
+  // A scaled copy (seed 000's scaled models): the whole solid scaled about the origin, which
+  // lies on the floor under the object, so it still rests on y = 0 centred on the y axis.
+  PREHEND_CHECK(spec.scale > 0.0, spec.name + ": scale must be positive");
+  gp_Trsf scale;
+  scale.SetScale(gp::Origin(), spec.scale);
+  return transformed(solid, scale);
 }
 }  // namespace detail
 

@@ -47,7 +47,7 @@ TEST(GraspDatabase, CreatesWithWalForeignKeysAndCurrentSchema) {
   EXPECT_EQ(raw_query(path, "PRAGMA journal_mode"), "wal|");
   EXPECT_EQ(raw_query(path, "PRAGMA user_version"), std::to_string(kSchemaVersion) + "|");
   EXPECT_EQ(raw_query(path, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name"),
-            "annotators|draws|grasps|models|region_labels|");
+            "annotators|draws|grasps|models|region_labels|synthetic_truth|");
   // Reopening keeps the schema and the data.
   {
     GraspDatabase db(path);
@@ -159,6 +159,110 @@ TEST(GraspDatabase, MigratesVersion1Forward) {
   geometry::Random rng(1);
   EXPECT_EQ(db.draw_model(rng), 1);
   EXPECT_EQ(db.stats().per_model.at(0).drawn, 1);
+}
+
+// The version 2 additions (region labels, draw counts) over the frozen version 1 file: what
+// a version 2 prehend wrote. Version 3 must open it and keep every row.
+const char* const kVersion2Additions = R"sql(
+CREATE TABLE region_labels (
+  id INTEGER PRIMARY KEY, model_id INTEGER NOT NULL REFERENCES models (id),
+  annotator_id INTEGER NOT NULL REFERENCES annotators (id),
+  x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL,
+  graspable INTEGER NOT NULL CHECK (graspable IN (0, 1)),
+  seconds REAL NOT NULL CHECK (seconds >= 0),
+  created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')));
+CREATE INDEX region_labels_by_model ON region_labels (model_id);
+CREATE TABLE draws (
+  model_id INTEGER PRIMARY KEY REFERENCES models (id),
+  drawn INTEGER NOT NULL DEFAULT 0 CHECK (drawn >= 0), last_drawn_at TEXT);
+INSERT INTO region_labels (model_id, annotator_id, x, y, z, graspable, seconds)
+  VALUES (1, 1, 0.1, 0.2, 0.3, 1, 2.0);
+INSERT INTO draws (model_id, drawn, last_drawn_at) VALUES (1, 4, '2025-01-01T00:00:00.000Z');
+PRAGMA user_version = 2;
+)sql";
+
+TEST(GraspDatabase, MigratesVersion2ToSyntheticTruth) {
+  TempDir dir;
+  const std::string path = dir.path("v2.db");
+  raw_query(path, kVersion1);
+  raw_query(path, kVersion2Additions);
+  ASSERT_EQ(raw_query(path, "PRAGMA user_version"), "2|");
+  GraspDatabase db(path);
+  EXPECT_EQ(db.schema_version(), 3);
+  EXPECT_EQ(db.grasps().size(), 1u);
+  const DatabaseStats st = db.stats();
+  EXPECT_EQ(st.region_labels, 1);
+  EXPECT_EQ(st.per_model.at(0).drawn, 4);
+  EXPECT_TRUE(db.synthetic_truth().empty());
+  db.add_synthetic_truth({{db.grasps()[0].id, 1, 0.75}});
+  ASSERT_EQ(db.synthetic_truth().size(), 1u);
+  EXPECT_EQ(db.synthetic_truth()[0].score, 0.75);
+}
+
+TEST(GraspDatabase, SyntheticTruthValidatesAndIsAllOrNothing) {
+  TempDir dir;
+  GraspDatabase db(dir.path("g.db"));
+  const auto m = db.add_model(model_record("box"));
+  const auto a = db.add_or_get_annotator("sim-01", false);
+  const std::int64_t g1 = db.add_grasp(side_grasp(m, a, 1, 20.0)).id;
+  const std::int64_t g2 = db.add_grasp(side_grasp(m, a, 0, 20.0, 0.3)).id;
+  db.add_synthetic_truth({{g2, 0, 0.125}, {g1, 1, 0.875}});
+  const auto truth = db.synthetic_truth();
+  ASSERT_EQ(truth.size(), 2u);
+  EXPECT_EQ(truth[0].grasp_id, g1);  // by grasp id
+  EXPECT_EQ(truth[0].label, 1);
+  EXPECT_EQ(truth[0].score, 0.875);
+  EXPECT_EQ(truth[1].grasp_id, g2);
+  const std::int64_t g3 = db.add_grasp(side_grasp(m, a, 1, 20.0)).id;
+  // A bad entry anywhere in the batch stores nothing of it.
+  EXPECT_THROW(db.add_synthetic_truth({{g3, 1, 0.9}, {999, 1, 0.9}}), InputError);
+  EXPECT_THROW(db.add_synthetic_truth({{g3, 2, 0.9}}), InputError);
+  EXPECT_THROW(db.add_synthetic_truth({{g3, 1, 1.5}}), InputError);
+  EXPECT_THROW(db.add_synthetic_truth({{g3, 1, std::nan("")}}), InputError);
+  EXPECT_THROW(db.add_synthetic_truth({{g1, 1, 0.5}}), InputError);  // already has one
+  EXPECT_EQ(db.synthetic_truth().size(), 2u);
+  db.add_synthetic_truth({{g3, 1, 1.0}});
+  EXPECT_EQ(db.synthetic_truth().size(), 3u);
+}
+
+TEST(GraspDatabase, GivenTimesAreStoredAndValidated) {
+  EXPECT_TRUE(is_timestamp("2026-01-05T09:00:00Z"));
+  EXPECT_TRUE(is_timestamp("2026-01-05T09:00:00.125Z"));
+  EXPECT_FALSE(is_timestamp("2026-01-05 09:00:00Z"));
+  EXPECT_FALSE(is_timestamp("2026-13-05T09:00:00Z"));
+  EXPECT_FALSE(is_timestamp("2026-01-05T09:00:00"));
+  EXPECT_FALSE(is_timestamp("2026-01-05T09:00:00.Z"));
+  EXPECT_FALSE(is_timestamp(""));
+
+  TempDir dir;
+  GraspDatabase db(dir.path("g.db"));
+  ModelRecord m = model_record("box");
+  m.added_at = "2026-01-05T09:00:00.000Z";
+  const auto model = db.add_model(m);
+  EXPECT_EQ(db.model(model)->added_at, m.added_at);
+  const auto a = db.add_or_get_annotator("sim-01", true, "2026-01-05T09:00:01.000Z");
+  EXPECT_EQ(db.find_annotator("sim-01")->created_at, "2026-01-05T09:00:01.000Z");
+  GraspRecord g = side_grasp(model, a, 1, 12.0);
+  g.created_at = "2026-01-05T09:00:13.000Z";
+  db.add_grasp(g);
+  EXPECT_EQ(db.grasps().at(0).created_at, g.created_at);
+  geometry::Random rng(1);
+  DrawOptions draw;
+  draw.drawn_at = "2026-01-05T09:00:14.000Z";
+  EXPECT_EQ(db.draw_model(rng, draw), model);
+  // Not given: the current time, as before.
+  db.add_grasp(side_grasp(model, a, 0, 12.0));
+  EXPECT_TRUE(is_timestamp(db.grasps().at(1).created_at)) << db.grasps().at(1).created_at;
+  // Malformed times are refused.
+  g.created_at = "yesterday";
+  EXPECT_THROW(db.add_grasp(g), InputError);
+  m = model_record("other");
+  m.added_at = "2026-01-05";
+  EXPECT_THROW(db.add_model(m), InputError);
+  EXPECT_THROW(db.add_or_get_annotator("sim-02", false, "now"), InputError);
+  draw.drawn_at = "soon";
+  EXPECT_THROW(db.draw_model(rng, draw), InputError);
+  EXPECT_EQ(db.count_grasps(), 2);
 }
 
 TEST(GraspDatabase, ModelsAndAnnotators) {

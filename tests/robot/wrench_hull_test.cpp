@@ -211,3 +211,50 @@ TEST(PlanarVsHull, AgreeOnRandomTriplets) {
 
 }  // namespace
 }  // namespace prehend::robot
+
+namespace prehend::robot {
+namespace {
+
+// With the two in-plane cone edges added (contact_plane_edges), the pyramid still lies inside
+// the true cone (Qhull => planar must hold) but now holds the seed's planar cut exactly, so the
+// two tests should agree except where a cone is nearly tangent to the contact plane (the cut is
+// a thin wedge that the pyramid holds only on its boundary). Every disagreement is printed with
+// that tangency margin, sin(atan mu) - |a . z| (docs/grasp-mechanics.md).
+TEST(PlanarVsHull, AgreeWithContactPlaneEdges) {
+  const char* n_env = std::getenv("PREHEND_ROBOT_TRIPLETS");
+  const int kPerSolid = n_env ? std::atoi(n_env) : 1000;
+  const double mu = 0.6;
+  geometry::Random rng(20261214);
+  long total = 0, agree = 0, closures = 0, printed = 0;
+  for (test::Solid solid : {test::Solid::kSphere, test::Solid::kCylinder, test::Solid::kBox}) {
+    const test::SolidSampler s{solid};
+    const WrenchSpaceOptions opt{
+        .torque_length_m = s.max_radius_m(), .contact_plane_edges = true};
+    for (int i = 0; i < kPerSolid; ++i) {
+      const Triplet t = {s.draw(rng), s.draw(rng), s.draw(rng)};
+      const PlanarClosure pc = planar_force_closure(t, {.mu = mu});
+      const HullQuality q = wrench_hull_quality(t, {.mu = mu}, opt);
+      ASSERT_TRUE(!q.force_closure || pc.force_closure) << "solid " << int(solid) << " triplet " << i;
+      ++total;
+      closures += pc.force_closure;
+      if (pc.force_closure == q.force_closure) {
+        ++agree;
+        continue;
+      }
+      double margin = 1;
+      for (const Contact& c : t)
+        margin = std::min(margin, std::sin(std::atan(mu)) - std::abs(c.normal_out.dot(pc.plane_normal)));
+      if (printed++ < 40)
+        std::cout << "[ disagree ] solid " << int(solid) << " triplet " << i << ": planar "
+                  << pc.force_closure << ", qhull " << q.force_closure << ", epsilon " << q.epsilon
+                  << ", tangency margin " << margin << "\n";
+    }
+  }
+  std::cout << "[ all ] " << total << " triplets, " << closures << " in force closure, agreement "
+            << 100.0 * agree / total << " %\n";
+  EXPECT_GT(closures, total / 50);
+  EXPECT_GE(double(agree) / total, 0.999);  // measured 100 % of 100,002 (docs)
+}
+
+}  // namespace
+}  // namespace prehend::robot

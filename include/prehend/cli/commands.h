@@ -17,4 +17,31 @@ void add_serve_command(CLI::App& app);
 /// Adds `prehend synth objects` (src/cli/synth.cpp): the synthetic object catalogue.
 void add_synth_command(CLI::App& app);
 
+/// Adds `prehend comfort` (src/cli/comfort.cpp): comfort of two-hand grasps (docs/comfort.md).
+void add_comfort_command(CLI::App& app);
+
+/// Adds `prehend predict` (src/cli/predict.cpp): the top K two-hand grasps (docs/predict.md).
+void add_predict_command(CLI::App& app);
+
+/// Adds seed 001 part 1: train-recognizer, categorize, segment, evaluate-recognition
+/// (src/cli/recognize.cpp).
+void add_recognize_commands(CLI::App& app);
+
+/// Adds `prehend describe` (src/cli/describe.cpp): SHOT descriptors and LRFs to CSV (docs/shot.md).
+void add_describe_command(CLI::App& app);
+
+/// Adds `prehend plan-hand` (src/cli/plan_hand.cpp): BarrettHand grasp on a force-closure triplet
+/// (seed 001, docs/barrett-hand.md).
+void add_plan_hand_command(CLI::App& app);
+
+/// Adds `prehend train` (src/cli/train.cpp): fit a classifier, write a model file (docs/learning.md).
+void add_train_command(CLI::App& app);
+
+/// Adds `prehend evaluate` (src/cli/evaluate.cpp): seed 000's classifier comparison (docs/learning.md).
+void add_evaluate_command(CLI::App& app);
+
+/// Adds `prehend batch` (src/cli/batch.cpp): predict over a parts catalogue, threads and MPI
+/// (docs/batch.md).
+void add_batch_command(CLI::App& app);
+
 }  // namespace prehend::cli

@@ -22,7 +22,7 @@ using geometry::Vec3;
 
 /// The newest schema version this build knows (PRAGMA user_version). Files with a newer
 /// version are refused; older ones are migrated forward on open.
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 /// A 3D model as the database keeps it (seed 000's "stored database information" 1-2).
 struct ModelRecord {
@@ -37,8 +37,13 @@ struct ModelRecord {
   bool synthetic = false;          // true for generated objects (the synth catalogue)
   Vec3 centroid_m = Vec3::Zero();  // centre of mass in the canonical frame (for f1, f2)
   double size_m = 0.0;             // bounding-box diagonal in the canonical frame, > 0
-  std::string added_at;            // ISO 8601 UTC, set by the database
+  std::string added_at;  // ISO 8601 UTC; add_model stores it when set (see is_timestamp), else now
 };
+
+/// True for an ISO 8601 UTC time as the database writes it: "YYYY-MM-DDTHH:MM:SS[.f...]Z".
+/// Callers that simulate time (the synthetic crowd) pass such strings so that a rebuild from
+/// the same seed writes the same file; left empty, the database writes the current time.
+[[nodiscard]] bool is_timestamp(const std::string& text);
 
 struct AnnotatorRecord {
   std::int64_t id = 0;
@@ -63,9 +68,18 @@ struct GraspRecord {
   GraspSource source = GraspSource::Web;
   std::optional<std::string> request_id;  // client request id: unique per annotator
   bool diligence_flag = false;            // set by mark_careless; read-only for add_grasp
-  std::string created_at;                 // ISO 8601 UTC, set by the database
+  std::string created_at;                 // ISO 8601 UTC; add_grasp stores it when set, else now
   std::string model_name;                 // filled by grasps()
   std::string annotator_handle;  // filled by grasps(); read by add_grasp when annotator_id is 0
+};
+
+/// The noise-free judgement behind one synthetic label (schema version 3): what the simulated
+/// annotator's model says about the pair before personal noise and carelessness
+/// (docs/annotator.md). Only `prehend synth crowd` writes these; evaluation reads them.
+struct SyntheticTruth {
+  std::int64_t grasp_id;  // the label (grasps.id) it belongs to
+  int label;              // 1 graspable, 0 not: score >= 0.5
+  double score;           // in [0, 1]
 };
 
 struct GraspInsert {
@@ -142,6 +156,7 @@ struct DrawOptions {
   DrawRule rule = DrawRule::Balanced;
   double exponent = 2.0;  // w = ((1 + good) (1 + bad))^-exponent, unflagged labels; > 0
   bool record = true;     // count the draw in the draws table
+  std::string drawn_at{};  // ISO 8601 UTC stored as last_drawn_at when set (is_timestamp), else now
 };
 
 struct OpenOptions {
@@ -174,9 +189,11 @@ class GraspDatabase {
   [[nodiscard]] std::optional<ModelRecord> model(std::int64_t id);
   std::vector<ModelRecord> models();
 
-  /// The annotator with `handle`, created when new (`careless` is stored only on creation).
+  /// The annotator with `handle`, created when new (`careless` and `created_at`, an ISO 8601
+  /// UTC time, are stored only on creation; an empty `created_at` means now).
   std::int64_t add_or_get_annotator(const std::string& handle,
-                                    std::optional<bool> careless = std::nullopt);
+                                    std::optional<bool> careless = std::nullopt,
+                                    const std::string& created_at = {});
   [[nodiscard]] std::optional<AnnotatorRecord> find_annotator(const std::string& handle);
   std::vector<AnnotatorRecord> annotators();
 
@@ -187,6 +204,13 @@ class GraspDatabase {
   GraspInsert add_grasp(const GraspRecord& grasp);
   /// Several labels in one transaction: all are stored or none (the first bad one throws).
   std::vector<GraspInsert> add_grasps(const std::vector<GraspRecord>& grasps);
+
+  /// Stores the noise-free judgements of synthetic labels, all or nothing (one transaction).
+  /// Throws InputError for an unknown grasp id, a grasp that already has one, a label not 0/1
+  /// or a score outside [0, 1].
+  void add_synthetic_truth(const std::vector<SyntheticTruth>& truth);
+  /// Every stored judgement, by grasp id.
+  std::vector<SyntheticTruth> synthetic_truth();
 
   /// Stores a batch of region labels in one transaction; returns how many.
   std::int64_t add_region_labels(std::int64_t model_id, std::int64_t annotator_id,

@@ -20,6 +20,7 @@ struct ModelFileOptions {
   std::string name;        // unique model name; empty: the file name's stem
   std::string family;      // object family, may be empty
   bool synthetic = false;  // a generated object, not a real one
+  std::string added_at;    // ISO 8601 UTC time to store (data::is_timestamp); empty: now
 };
 
 /// A model file read and measured, not yet stored.

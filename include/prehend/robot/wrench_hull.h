@@ -24,11 +24,16 @@ struct WrenchSpaceOptions {
   double torque_length_m = 1.0;    // characteristic length dividing torques (GraspIt!: the largest
                                    // distance from the centroid to the object's surface)
   HullMerge merge = HullMerge::kOnPrecisionError;  // Qhull's facet merging
+  bool contact_plane_edges = false;  // three contacts: also the two cone edges lying in the plane
+                                     // through the contacts (where the seed's test cuts the
+                                     // cones), still on the true cone (docs/grasp-mechanics.md)
 };
 
 /// #contacts * m primitive wrenches: each cone edge has unit normal component and tangential
 /// component mu (the edges lie on the true cone), torque (p - centroid) x f / torque_length_m.
-/// With mu = 0 each contact gives its single normal wrench.
+/// With mu = 0 each contact gives its single normal wrench. With contact_plane_edges and three
+/// non-collinear contacts, each cone the contact plane cuts gets its two in-plane edges plus m
+/// edges spread over the two rim arcs between them (at least one in each), all on the true cone.
 std::vector<Wrench> primitive_wrenches(std::span<const Contact> contacts,
                                        const FrictionOptions& friction = {},
                                        const WrenchSpaceOptions& options = {});

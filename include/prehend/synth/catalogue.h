@@ -27,7 +27,11 @@ struct Parameter {
 struct ObjectSpec {
   std::string name;    // "<family>_<index>", unique in a catalogue, used as the file stem
   std::string family;  // one of families()
-  std::vector<Parameter> params;
+  std::vector<Parameter> params;  // as drawn for the family, before `scale`
+  // A scaled copy (seed 000: the paper's database added scaled copies of its models) is the
+  // object `scaled_from` built from the same parameters and scaled by `scale` about the origin.
+  double scale = 1.0;
+  std::string scaled_from;  // empty for an original object
 
   /// The value of `key`; throws InternalError when the spec has no such parameter.
   double param(const std::string& key) const;
@@ -65,9 +69,18 @@ struct CatalogueOptions {
   std::size_t count = 16;  // objects; families are taken in turn
   std::uint64_t seed = 1;  // the catalogue's seed; object i gets its own seed drawn from it
   TessellationOptions tessellation;  // of the STL files
+  // Scaled copies (seed 000: 50 models plus 20 scaled copies) appended after the `count`
+  // objects: copy j scales object `scaled_from` (drawn without repetition while there are
+  // objects left) by a factor drawn uniformly in [scale_min, scale_max).
+  std::size_t scaled_copies = 0;
+  double scale_min = 0.8;   // smallest scale factor of a copy
+  double scale_max = 1.25;  // largest scale factor of a copy
 };
 
-/// The specs of a catalogue: object i is of family families()[i % families().size()].
+/// The specs of a catalogue: object i < count is of family families()[i % families().size()];
+/// objects count .. count + scaled_copies - 1 are the scaled copies, named after their family
+/// and index like the others. Throws InputError for scaled copies of an empty catalogue or a
+/// scale range that is not 0 < scale_min <= scale_max.
 std::vector<ObjectSpec> draw_catalogue(const CatalogueOptions& options);
 
 /// One object as written by write_catalogue (file names relative to the output directory).

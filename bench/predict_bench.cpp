@@ -1,0 +1,166 @@
+// Two-hand prediction speed (issue 6): twohand::predict on a 99,372-triangle box (0.5 x 0.3 x
+// 0.35 m, every face a 91 x 91 grid) with 2000 blue-noise samples, i.e. 3,998,000 ordered
+// pairs, all within reach, for every registered classifier and for the bundled default model
+// (models/default.model.json, when present); next to WEKA 3.6 scoring the same pairs with the
+// same kind of model in the same run. WEKA on 4M rows is heavy, so it scores a fixed subset:
+// the first 200,000 of those pairs (ARFF, `-p 0 -distribution`), and its per-row rate is the
+// wall-time difference between that and a one-row run (JVM start and training cancel).
+// Classifiers are trained on a SYNTHETIC rule-labelled set of 2400 box pairs
+// (tests/twohand/twohand_test_util.h); the default model is the file as bundled. Figures:
+// docs/benchmarks.md and docs/predict.md.
+#include "learn/tree_data.h"
+#include "prehend/geometry/primitives.h"
+#include "prehend/geometry/sampling.h"
+#include "prehend/learn/model_file.h"
+#include "prehend/twohand/predict.h"
+#include "support/weka.h"
+#include "twohand/twohand_test_util.h"
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+
+namespace {
+
+using namespace prehend;
+using geometry::Vec3;
+
+constexpr std::size_t kSamples = 2000;
+constexpr Eigen::Index kWekaRows = 200000;
+
+const geometry::TriangleMesh& bench_mesh() {
+  static const geometry::TriangleMesh mesh = geometry::make_subdivided_box(Vec3(0.5, 0.3, 0.35), 91);
+  return mesh;
+}
+
+const learn::Dataset& train_data() {
+  static const learn::Dataset d = twohand::test::rule_dataset(2400, 21);
+  return d;
+}
+
+twohand::PredictOptions bench_options() {
+  twohand::PredictOptions o;
+  o.samples = kSamples;
+  o.threads = 0;
+  return o;
+}
+
+// The first kWekaRows pairs predict scores, in its order (right sample i, left j, i != j).
+const learn::Dataset& weka_pairs() {
+  static const learn::Dataset d = [] {
+    const twohand::PredictOptions o = bench_options();
+    geometry::Random rng(o.seed);
+    geometry::SampleOptions so;
+    so.blue_noise = o.blue_noise;
+    so.oversampling = o.oversampling;
+    const geometry::SurfaceSamples s = geometry::sample_surface(bench_mesh(), o.samples, so, rng);
+    learn::Dataset out;
+    out.X.resize(kWekaRows, 6);
+    Eigen::Index r = 0;
+    for (std::size_t i = 0; i < s.size() && r < kWekaRows; ++i)
+      for (std::size_t j = 0; j < s.size() && r < kWekaRows; ++j) {
+        if (i == j) continue;
+        const auto f = features::try_pair_features({s.points[i], s.normals[i]},
+                                                   {s.points[j], s.normals[j]}, Vec3::Zero());
+        for (int c = 0; c < 6; ++c) out.X(r, c) = (*f)[c];
+        out.y.push_back(0);
+        ++r;
+      }
+    return out;
+  }();
+  return d;
+}
+
+const std::map<std::string, std::pair<std::string, std::vector<std::string>>>& weka_names() {
+  static const std::map<std::string, std::pair<std::string, std::vector<std::string>>> m = {
+      {"random-forest", {"weka.classifiers.trees.RandomForest", {"-I", "100", "-K", "0", "-S", "1"}}},
+      {"knn", {"weka.classifiers.lazy.IBk", {"-K", "1"}}},
+      {"j48", {"weka.classifiers.trees.J48", {"-C", "0.25", "-M", "2"}}},
+      {"nbtree", {"weka.classifiers.trees.NBTree", {}}},
+      {"bayes-net", {"weka.classifiers.bayes.BayesNet", {}}},
+      {"smo", {"weka.classifiers.functions.SMO", {"-M"}}},
+      {"mlp", {"weka.classifiers.functions.MultilayerPerceptron", {"-L", "0.3", "-M", "0.2", "-N", "500"}}},
+  };
+  return m;
+}
+
+// WEKA's rows/s for `kind` on the weka_pairs subset, measured once per kind; 0 when WEKA is
+// missing or has no such classifier.
+double weka_rows_per_s(const std::string& kind) {
+  static std::map<std::string, double> cache;
+  if (const auto it = cache.find(kind); it != cache.end()) return it->second;
+  const auto w = weka_names().find(kind);
+  if (w == weka_names().end() || !test::weka::available()) return cache[kind] = 0.0;
+  static test::TempDir* dir = nullptr;
+  if (!dir) {
+    dir = new test::TempDir("prehend_predict_bench_");
+    test::write_test_arff(dir->path("train.arff"), train_data());
+    test::write_test_arff(dir->path("pairs.arff"), weka_pairs());
+    learn::Dataset one = weka_pairs();
+    one.X = weka_pairs().X.topRows(1);
+    one.y.resize(1);
+    test::write_test_arff(dir->path("one.arff"), one);
+  }
+  double wall_big = 0, wall_one = 0;
+  test::weka::probabilities(w->second.first, w->second.second, dir->path("train.arff"),
+                            dir->path("pairs.arff"), dir->dir(), &wall_big);
+  test::weka::probabilities(w->second.first, w->second.second, dir->path("train.arff"),
+                            dir->path("one.arff"), dir->dir(), &wall_one);
+  return cache[kind] = static_cast<double>(kWekaRows - 1) / std::max(1e-3, wall_big - wall_one);
+}
+
+void run_predict(benchmark::State& state, const learn::Classifier& classifier, const std::string& kind) {
+  twohand::TwoHandResult r;
+  for (auto _ : state) {
+    r = twohand::predict(bench_mesh(), true, classifier, bench_options());
+    benchmark::DoNotOptimize(r.grasps.data());
+  }
+  const double pairs_per_s = static_cast<double>(r.counts.pairs_scored) / r.timings.total_seconds;
+  state.counters["pairs"] = static_cast<double>(r.counts.pairs_scored);
+  state.counters["wall_s"] = r.timings.total_seconds;
+  state.counters["score_s"] = r.timings.score_seconds;
+  state.counters["features_s"] = r.timings.features_seconds;
+  state.counters["pairs/s"] = pairs_per_s;
+  const double weka = weka_rows_per_s(kind);
+  if (weka > 0) {
+    state.counters["weka_rows/s"] = weka;
+    state.counters["x_weka"] = pairs_per_s / weka;
+  }
+}
+
+void BM_Predict(benchmark::State& state, const std::string& name) {
+  static std::map<std::string, std::unique_ptr<learn::Classifier>> trained;
+  auto& c = trained[name];
+  if (!c) {
+    c = learn::make_classifier(name);
+    c->fit(train_data().X, train_data().y);
+  }
+  run_predict(state, *c, name);
+}
+
+void BM_PredictDefaultModel(benchmark::State& state) {
+  const std::string path = std::string(PREHEND_SOURCE_DIR) + "/models/default.model.json";
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError("models/default.model.json is not there yet");
+    return;
+  }
+  const learn::LoadedClassifier loaded = learn::load_classifier(path);
+  state.SetLabel(loaded.envelope.classifier);
+  run_predict(state, *loaded.classifier, loaded.envelope.classifier);
+}
+
+const int registered = [] {
+  benchmark::RegisterBenchmark("BM_PredictDefaultModel", BM_PredictDefaultModel)
+      ->Iterations(1)
+      ->Unit(benchmark::kMillisecond);
+  for (const std::string& name : learn::classifier_names())
+    benchmark::RegisterBenchmark(("BM_Predict/" + name).c_str(),
+                                 [name](benchmark::State& s) { BM_Predict(s, name); })
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond);
+  return 0;
+}();
+
+}  // namespace

@@ -1,0 +1,118 @@
+// Kinematic model of the BarrettHand BH8 series (seed 001, Section 5.2): palm, spread joint,
+// three fingers with a proximal joint and a coupled distal joint, forward kinematics of the
+// fingertips and capsule link shapes for collision with a point cloud. The numbers and their
+// sources are in docs/barrett-hand.md.
+#pragma once
+
+#include "prehend/geometry/mesh.h"
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <span>
+#include <vector>
+
+namespace prehend::robot {
+
+using geometry::Vec3;
+
+/// BH8 dimensions (metres) and joint ranges (radians), Barrett's kinematics table (docs).
+struct BarrettHandModel {
+  double aw_m = 0.025;        // Aw: spread axes of fingers 1 and 2 off the palm centre
+  double a1_m = 0.050;        // A1: spread axis to proximal joint (the knuckle link)
+  double a2_m = 0.070;        // A2: proximal link, proximal joint to distal joint
+  double a3_m = 0.050;        // A3: distal link, distal joint to fingertip
+  double dw_m = 0.084;        // Dw: wrist (hand frame origin) to the palm's finger plane
+  double d3_m = 0.0095;       // D3: fingertip pad offset from the distal link's axis
+  double phi3_rad = 0.733038; // Phi3 = 42 deg: fixed bend of the distal link
+  double distal_ratio = 48.0 / 140.0;  // coupled distal angle = ratio x proximal (48 of 140 deg)
+  double spread_max_rad = 3.14159265358979;  // spread 0..180 deg
+  double proximal_max_rad = 2.44346095279206;  // proximal 0..140 deg
+  double palm_radius_m = 0.045;  // palm body as a cylinder about the hand's z axis (our shape)
+  double link_radius_m = 0.009;  // finger links as capsules of this radius (< D3: pad outside)
+};
+
+/// The four joints: spread (fingers 1 and 2 turn in opposite senses) and the proximal joints of
+/// fingers 1, 2, 3 (each drives its distal joint by distal_ratio).
+struct HandJoints {
+  double spread_rad = 0;
+  std::array<double, 3> proximal_rad{0, 0, 0};
+};
+
+/// Hand pose in the object's frame: p_object = wrist_position_m + orientation * p_hand. Hand
+/// frame: origin at the wrist, +z the approach direction (palm normal, towards the object).
+struct HandPose {
+  Vec3 wrist_position_m = Vec3::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  HandJoints joints;
+};
+
+/// The points of one finger's chain, in the object frame.
+struct FingerChain {
+  Vec3 base_m;         // on the spread axis, in the palm plane
+  Vec3 knuckle_m;      // proximal joint
+  Vec3 distal_m;       // distal joint
+  Vec3 tip_end_m;      // end of the distal link's axis
+  Vec3 fingertip_m;    // pad point: tip_end + D3 towards the grasp side (the contact point)
+  Vec3 pad_normal;     // unit normal of the pad, pointing away from the finger (inwards)
+};
+
+struct HandGeometry {
+  std::array<FingerChain, 3> fingers;
+  Vec3 palm_center_m;  // the palm plane's centre (wrist + Dw z)
+  Vec3 approach;       // unit hand z in the object frame
+  Vec3 wrist_m;
+};
+
+/// Finger `finger` (0, 1, 2 = Barrett's F1, F2, F3) in the hand frame, with the derivatives of
+/// each chain point by the spread angle and by the finger's proximal angle (for the analytic
+/// gradients of the hand configuration). Points: base, knuckle, distal, tip_end, fingertip.
+struct FingerChainHandFrame {
+  std::array<Vec3, 5> points_m;
+  std::array<Vec3, 5> d_spread;    // d point / d spread_rad, m/rad
+  std::array<Vec3, 5> d_proximal;  // d point / d proximal_rad, m/rad
+  Vec3 pad_normal;
+};
+FingerChainHandFrame finger_chain_hand_frame(const BarrettHandModel& hand, int finger,
+                                             double spread_rad, double proximal_rad);
+
+/// All three fingers and the palm in the object frame.
+HandGeometry forward_kinematics(const BarrettHandModel& hand, const HandPose& pose);
+
+/// The three fingertip (pad) positions, object frame.
+std::array<Vec3, 3> fingertips(const BarrettHandModel& hand, const HandPose& pose);
+
+/// A segment with a radius: the points within radius_m of segment [a, b].
+struct Capsule {
+  Vec3 a_m, b_m;
+  double radius_m = 0;
+};
+
+/// Link shapes: per finger the knuckle, proximal and distal links (9 capsules, finger-major).
+std::vector<Capsule> link_capsules(const BarrettHandModel& hand, const HandGeometry& geometry);
+
+/// Penetration depth of `point` into a capsule (radius - distance to the segment, > 0 inside).
+double capsule_depth_m(const Capsule& capsule, const Vec3& point_m);
+
+/// Depth of `point` inside the palm cylinder (radius palm_radius_m, from the wrist to the palm
+/// plane along the approach axis); > 0 inside, the smallest distance to leave it.
+double palm_depth_m(const BarrettHandModel& hand, const HandGeometry& geometry,
+                    const Vec3& point_m);
+
+struct CollisionReport {
+  int penetrating_points = 0;  // cloud points deeper than the tolerance in any link or the palm
+  double max_depth_m = 0;      // deepest penetration (0 if none)
+};
+
+/// Which cloud points the hand's links and palm penetrate by more than `tolerance_m`.
+CollisionReport hand_collisions(const BarrettHandModel& hand, const HandGeometry& geometry,
+                                std::span<const Vec3> cloud_m, double tolerance_m);
+
+/// Smallest and largest fingertip triangle area (m^2) over a grid of joint configurations whose
+/// fingertips stay at least two link radii apart: a_min and a_max of Eq. 5.
+struct AreaRange {
+  double min_m2 = 0, max_m2 = 0;
+};
+AreaRange fingertip_area_range(const BarrettHandModel& hand, int steps = 12);
+
+}  // namespace prehend::robot

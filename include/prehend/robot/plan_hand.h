@@ -1,0 +1,68 @@
+// Seed 001's robot grasp planning after segmentation: on the graspable points, the DPSO
+// force-closure triplet (Eq. 6), its epsilon quality, and the BarrettHand configuration on it
+// (Eq. 7). Plus the collection of successful configurations that trains the ELM (Eq. 9).
+#pragma once
+
+#include "prehend/robot/elm.h"
+#include "prehend/robot/hand_configuration.h"
+#include "prehend/robot/triplet_search.h"
+#include "prehend/robot/wrench_hull.h"
+
+#include <span>
+#include <string>
+#include <vector>
+
+namespace prehend::robot {
+
+struct PlanHandOptions {
+  FrictionOptions friction;        // mu (seed: 0.6)
+  TripletSearchOptions search;     // DPSO; its friction is replaced by `friction`
+  HandConfigurationOptions hand;   // the BH8 and the success tolerances
+  bool area_from_hand = true;      // Eq. 5's a_min, a_max from fingertip_area_range(hand)
+  int cone_edges = 8;              // linearised cones of the epsilon quality
+  int attempts = 4;                // DPSO runs (seeds seed, seed + 1, ...) until the hand succeeds
+};
+
+struct HandPlan {
+  TripletIndex triplet{0, 0, 0};  // indices into the graspable points
+  Triplet contacts;               // the chosen contacts
+  TripletSearchResult search;     // the DPSO run that chose them
+  HullQuality quality;            // Qhull force closure and Ferrari-Canny epsilon
+  HandConfiguration hand;         // Eq. 7's solution
+  int attempts = 0;               // DPSO runs used
+  bool success = false;           // triplet found (FC and area) and the hand configured
+};
+
+/// The options with a_min / a_max of Eq. 5 from the hand and the friction copied into the search.
+PlanHandOptions resolved(const PlanHandOptions& options);
+
+/// Plans on `graspable` (points with outward normals, object frame) with the whole object's
+/// `cloud_m` for the ellipsoid and the collisions. Throws InputError for fewer than 3 graspable
+/// points or an empty cloud.
+[[nodiscard]] HandPlan plan_hand(std::span<const Contact> graspable, std::span<const Vec3> cloud_m,
+                                 const PlanHandOptions& options = {});
+
+/// A graspable part of one object: its graspable points and the object's whole cloud.
+struct GraspablePart {
+  std::string name;
+  std::vector<Contact> graspable;
+  std::vector<Vec3> cloud_m;
+};
+
+/// One collected configuration: which part, the ELM sample, and the plan it came from.
+struct CollectedConfiguration {
+  int part = 0;
+  WristSample sample;  // contacts ordered by finger (F1, F2, F3)
+  HandConfiguration hand;
+};
+
+/// Seed 001's collection for the ELM: on each part, DPSO runs from `per_part` seeds (the seed's
+/// initial triplets from different regions of the part), each configured by Eq. 7; successful
+/// configurations are kept. Parts are planned in parallel (geometry::parallel_for, `threads`),
+/// the result does not depend on the thread count.
+std::vector<CollectedConfiguration> collect_configurations(std::span<const GraspablePart> parts,
+                                                           int per_part,
+                                                           const PlanHandOptions& options,
+                                                           unsigned threads = 1);
+
+}  // namespace prehend::robot

@@ -1,0 +1,126 @@
+// The simulated crowd (docs/annotator.md): simulated annotators propose two-hand pairs on the
+// synthetic objects, good ones and bad ones as seed 000 asked its people to, and label them;
+// the labels go through the same database API as the server's, with labelling times, models
+// drawn by the server's balancing rule. Everything it writes is synthetic.
+#pragma once
+
+#include "prehend/data/grasp_database.h"
+#include "prehend/features/pair_features.h"
+#include "prehend/geometry/random.h"
+#include "prehend/synth/annotator.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace prehend::synth {
+
+/// Points people may click on one model: area-uniform blue-noise samples of its surface with
+/// outward normals, shared by every annotator (they all see the same model).
+struct SurfacePool {
+  std::vector<Vec3> points;   // #P canonical frame, metres
+  std::vector<Vec3> normals;  // #P unit outward normals
+};
+
+/// `count` blue-noise surface samples of `scene` (geometry::sample_surface).
+SurfacePool sample_pool(const ObjectScene& scene, std::size_t count, geometry::Random& rng);
+
+enum class ProposalKind {
+  Plausible,  // side by side: a right palm aimed at a right-facing (or downward) surface and a
+              // left palm near its mirror image
+  NearMiss,   // a plausible pair with one palm moved to a nearby point
+  Random,     // any two points, mostly with the right palm on the right
+};
+const char* to_string(ProposalKind kind);
+
+struct Proposal {
+  features::PalmContact right, left;
+  ProposalKind kind = ProposalKind::Random;
+};
+
+struct ProposalOptions {
+  double mirror_jitter_rel = 0.03;  // sd of the mirror target's height and depth, x model size
+  std::size_t mirror_candidates = 6;  // the left palm: one of this many points nearest the target
+  // Aiming a palm at a point with outward normal n (weight (n . side)^2 + aim_under
+  // max(0, -n . y)^2 + aim_other, side = +x for the right palm, -x for the left).
+  double aim_under = 0.7;
+  double aim_other = 0.05;
+  std::size_t near_miss_k = 24;     // a near miss moves a palm to one of its k nearest points
+  double crossed_share = 0.1;       // random pairs with the right palm on the left
+  double min_separation_m = 0.01;   // palms closer than this are not proposed
+};
+
+/// One pair of the given kind from the pool (>= 2 points). Right palm = larger x except for
+/// the crossed share of random pairs; palms never closer than min_separation_m when the pool
+/// allows it.
+Proposal propose(ProposalKind kind, const ObjectScene& scene, const SurfacePool& pool,
+                 geometry::Random& rng, const ProposalOptions& options = {});
+
+struct CrowdOptions {
+  std::size_t annotators = 50;
+  std::size_t labels = 1500;
+  std::uint64_t seed = 1;
+  PopulationOptions population;
+  AnnotatorModel model;
+  ProposalOptions proposal;
+  std::size_t pool_points = 256;  // surface samples per model
+  double good_intent = 0.6;        // chance a diligent annotator sets out to give a good example
+  std::size_t good_attempts = 10;  // plausible candidates they try before settling for one
+  double near_miss_share = 0.4;   // bad examples: a near miss; the rest are random pairs
+  double retry_seconds = 3.0;     // added to the labelling time per discarded candidate
+  double gap_min_seconds = 3.0;   // between one submit and the next display (uniform)
+  double gap_max_seconds = 12.0;
+  std::int64_t epoch_unix_s = 1767603600;  // 2026-01-05T09:00:00Z: the simulated clock's start
+};
+
+/// One annotation as an annotator makes it: the proposed pair and its label.
+struct Annotation {
+  Proposal proposal;
+  Label label;
+  std::size_t candidates = 1;  // pairs considered (good examples may take several)
+};
+
+/// How one annotator makes one label on `scene`: careless people take a random pair; diligent
+/// ones set out to give a good example with probability good_intent (trying up to
+/// good_attempts plausible pairs until they judge one good) and otherwise a bad one (a near
+/// miss or a random pair), and label what they chose honestly.
+Annotation annotate(const Annotator& annotator, const ObjectScene& scene, const SurfacePool& pool,
+                    geometry::Random& rng, const CrowdOptions& options = {});
+
+/// A model the crowd labels: its database id and what the annotators see.
+struct CrowdModel {
+  std::int64_t model_id = 0;
+  ObjectScene scene;
+};
+
+struct CrowdReport {
+  std::size_t models = 0;
+  std::size_t annotators = 0, careless_annotators = 0;
+  std::size_t labels = 0, good = 0, bad = 0;
+  std::size_t careless_labels = 0;  // by careless annotators
+  std::size_t truth_good = 0;       // noise-free label 1
+  std::size_t agree_with_truth = 0; // label == noise-free label
+  double mean_seconds = 0.0;
+};
+
+/// The crowd on `models` (already in `db`): draws annotators (handles "sim-s<seed>-NN"), stores
+/// them with their careless ground truth, then for each label draws a model by the balanced
+/// rule, lets an annotator (chosen in proportion to activity) annotate it and stores the label
+/// (source Synthetic, request id "synth-crowd:<seed>:<k>", simulated times from epoch) and its
+/// noise-free judgement (GraspDatabase::add_synthetic_truth). The same options and database
+/// content give the same rows. Throws InputError when `models` is empty or the database already
+/// holds an annotator with one of the handles (a crowd of this seed was run into it).
+CrowdReport run_crowd(data::GraspDatabase& db, const std::vector<CrowdModel>& models,
+                      const CrowdOptions& options = {});
+
+/// Registers the objects of `objects_dir`/manifest.json (from `prehend synth objects`) in `db`
+/// with their family and synthetic = true (a file already stored, by content, is reused) and
+/// returns them as crowd models. Throws InputError for a missing or malformed manifest or an
+/// unreadable object file.
+std::vector<CrowdModel> register_objects(data::GraspDatabase& db, const std::string& objects_dir,
+                                         const CrowdOptions& options = {});
+
+/// ISO 8601 UTC with milliseconds ("2026-01-05T09:00:00.000Z") of a Unix time in milliseconds.
+std::string iso8601_utc(std::int64_t unix_ms);
+
+}  // namespace prehend::synth

@@ -1,0 +1,269 @@
+// prehend plan-hand CLOUD_OR_MODEL [--friction MU] [--seed S] [--json OUT] [--html OUT]: seed
+// 001's three-finger grasp on the graspable points: DPSO force-closure triplet, epsilon quality,
+// BarrettHand pose by Eq. 7 (docs/barrett-hand.md). Lengths in metres, in the input's frame.
+#include "json_util.h"
+#include "model_options.h"
+#include "prehend/cli/commands.h"
+#include "prehend/error.h"
+#include "prehend/geometry/random.h"
+#include "prehend/geometry/sampling.h"
+#include "prehend/io/html_report.h"
+#include "prehend/io/read_model.h"
+#include "prehend/robot/plan_hand.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <cstdio>
+#include <iostream>
+#include <numbers>
+#include <memory>
+#include <string>
+
+namespace prehend::cli {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+struct PlanHandArgs {
+  ModelArgs model;
+  double friction = 0.6;
+  std::uint64_t seed = 1;
+  std::size_t samples = 1500;
+  std::string labels;
+  double tip_tolerance_m = 0.004;
+  std::string json_out, html_out;
+};
+
+// One label name per triangle ("handle" or "body", as `prehend synth objects` writes them).
+std::vector<bool> read_handle_labels(const std::string& path, std::size_t triangles) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open the labels file");
+  std::vector<bool> handle;
+  std::string word;
+  while (in >> word) {
+    if (word == "handle")
+      handle.push_back(true);
+    else if (word == "body")
+      handle.push_back(false);
+    else
+      throw InputError(path, "label " + std::to_string(handle.size() + 1) + " is '" + word +
+                                 "', expected 'handle' or 'body'");
+  }
+  if (handle.size() != triangles)
+    throw InputError(path, std::to_string(handle.size()) + " labels for " +
+                               std::to_string(triangles) + " triangles");
+  return handle;
+}
+
+struct Input {
+  std::vector<robot::Contact> graspable;
+  std::vector<geometry::Vec3> cloud;
+  std::string kind;
+};
+
+Input load(const PlanHandArgs& a) {
+  io::ReadOptions ro = read_options(a.model);
+  if (!a.labels.empty()) ro.repair = false;  // keep the file's triangle order for the labels
+  const io::Model model = io::read_model(a.model.path, ro);
+  Input in;
+  geometry::Random rng(a.seed);
+  if (model.kind == io::ModelKind::Mesh) {
+    in.kind = "mesh";
+    std::vector<bool> handle;
+    if (!a.labels.empty()) handle = read_handle_labels(a.labels, model.mesh.num_triangles());
+    const geometry::SurfaceSamples s = geometry::sample_surface(model.mesh, a.samples, {}, rng);
+    in.cloud = s.points;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (handle.empty() || handle[s.face_ids[i]]) in.graspable.push_back({s.points[i], s.normals[i]});
+    }
+    if (!handle.empty() && in.graspable.size() < 3)
+      throw InputError(a.labels, "fewer than 3 samples fall on 'handle' triangles");
+  } else {
+    in.kind = "point_cloud";
+    const geometry::PointCloud& c = model.cloud;
+    if (!c.has_normals())
+      throw InputError(a.model.path, "the point cloud has no normals (plan-hand needs them)");
+    if (!a.labels.empty()) throw InputError("--labels", "applies to meshes only");
+    in.cloud = c.points;
+    const std::size_t n = c.size(), m = std::min(n, a.samples);
+    for (std::size_t i = 0; i < m; ++i) {
+      const std::size_t k = i * n / m;
+      const double len = c.normals[k].norm();
+      if (!(len > 0.5 && len < 2.0))
+        throw InputError(a.model.path, "normal of point " + std::to_string(k) + " is not a unit vector");
+      in.graspable.push_back({c.points[k], c.normals[k] / len});
+    }
+  }
+  if (in.graspable.size() < 3)
+    throw InputError(a.model.path, "fewer than 3 points to place fingertips on");
+  return in;
+}
+
+json plan_json(const PlanHandArgs& a, const Input& in, const robot::HandPlan& p,
+               const robot::PlanHandOptions& o, double seconds) {
+  json out;
+  out["model"] = a.model.path;
+  out["kind"] = in.kind;
+  out["lengths_in"] = "m";
+  out["friction"] = a.friction;
+  out["seed"] = a.seed;
+  out["graspable_points"] = in.graspable.size();
+  out["cloud_points"] = in.cloud.size();
+  out["success"] = p.success;
+  const robot::HandGeometry g = robot::forward_kinematics(o.hand.hand, p.hand.pose);
+  json contacts = json::array();
+  for (int k = 0; k < 3; ++k) {
+    const int finger = [&] {
+      for (int f = 0; f < 3; ++f)
+        if (p.hand.contact_of_finger[f] == k) return f;
+      return 0;
+    }();
+    contacts.push_back({{"index", p.triplet[k]},
+                        {"position", to_json(p.contacts[k].position_m)},
+                        {"normal", to_json(p.contacts[k].normal_out)},
+                        {"finger", "F" + std::to_string(finger + 1)},
+                        {"fingertip_error_m", p.hand.tip_errors_m[finger]}});
+  }
+  out["contacts"] = contacts;
+  const robot::TripletCost& c = p.search.cost;
+  out["triplet"] = {{"force_closure", c.closure == 0},
+                    {"cost", c.total},
+                    {"shape_cost_rad", c.shape},
+                    {"counter_overlapping_pairs", c.counter_overlapping},
+                    {"area_m2", c.area_m2},
+                    {"area_range_m2", {o.search.cost.min_area_m2, o.search.cost.max_area_m2}},
+                    {"area_ok", c.area == 0}};
+  out["quality"] = {{"force_closure", p.quality.force_closure},
+                    {"epsilon", p.quality.epsilon},
+                    {"cone_edges", o.cone_edges},
+                    {"hull_facets", p.quality.facets}};
+  out["dpso"] = {{"attempts", p.attempts},
+                 {"iterations", p.search.iterations},
+                 {"converged_iteration", p.search.converged_iteration},
+                 {"evaluations", p.search.evaluations},
+                 {"best_cost_per_iteration", p.search.best_cost_per_iteration}};
+  const Eigen::Quaterniond& q = p.hand.pose.orientation;
+  const robot::HandJoints& j = p.hand.pose.joints;
+  json distal = json::array();
+  for (double x : j.proximal_rad) distal.push_back(o.hand.hand.distal_ratio * x);
+  json chains = json::array();
+  for (const robot::FingerChain& f : g.fingers) {
+    chains.push_back({to_json(f.base_m), to_json(f.knuckle_m), to_json(f.distal_m),
+                      to_json(f.tip_end_m), to_json(f.fingertip_m)});
+  }
+  out["hand"] = {{"wrist_position", to_json(p.hand.pose.wrist_position_m)},
+                 {"orientation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                 {"spread_rad", j.spread_rad},
+                 {"proximal_rad", j.proximal_rad},
+                 {"distal_rad", distal},
+                 {"fingertip_errors_m", p.hand.tip_errors_m},
+                 {"objective_m", p.hand.objective_m},
+                 {"wrist_mahalanobis2", p.hand.wrist_mahalanobis2},
+                 {"penetrating_points", p.hand.collisions.penetrating_points},
+                 {"max_penetration_m", p.hand.collisions.max_depth_m},
+                 {"success", p.hand.success},
+                 {"starts", p.hand.starts},
+                 {"finger_chains", chains},
+                 {"palm_center", to_json(g.palm_center_m)},
+                 {"approach", to_json(g.approach)},
+                 {"palm_radius_m", o.hand.hand.palm_radius_m},
+                 {"link_radius_m", o.hand.hand.link_radius_m}};
+  out["tolerances_m"] = {{"fingertip", o.hand.tip_tolerance_m},
+                         {"penetration", o.hand.penetration_tolerance_m}};
+  out["seconds"] = seconds;
+  return out;
+}
+
+void print_summary(const json& d) {
+  std::cout << "model       " << d["model"].get<std::string>() << " (" << d["graspable_points"]
+            << " graspable of " << d["cloud_points"] << " points)\n";
+  for (const auto& c : d["contacts"]) {
+    const auto& p = c["position"];
+    std::printf("contact %s  %.4f %.4f %.4f m   fingertip error %.4f m\n",
+                c["finger"].get<std::string>().c_str(), p[0].get<double>(), p[1].get<double>(),
+                p[2].get<double>(), c["fingertip_error_m"].get<double>());
+  }
+  std::printf("closure     %s (seed's test), epsilon %.4f (Qhull, %d cone edges)\n",
+              d["triplet"]["force_closure"].get<bool>() ? "yes" : "no",
+              d["quality"]["epsilon"].get<double>(), d["quality"]["cone_edges"].get<int>());
+  const auto& h = d["hand"];
+  const auto& w = h["wrist_position"];
+  const auto& q = h["orientation_wxyz"];
+  std::printf("wrist       %.4f %.4f %.4f m   quaternion (w x y z) %.4f %.4f %.4f %.4f\n",
+              w[0].get<double>(), w[1].get<double>(), w[2].get<double>(), q[0].get<double>(),
+              q[1].get<double>(), q[2].get<double>(), q[3].get<double>());
+  const auto& pr = h["proximal_rad"];
+  std::printf("joints      spread %.1f deg, proximal %.1f %.1f %.1f deg\n",
+              h["spread_rad"].get<double>() * 180 / std::numbers::pi, pr[0].get<double>() * 180 / std::numbers::pi,
+              pr[1].get<double>() * 180 / std::numbers::pi, pr[2].get<double>() * 180 / std::numbers::pi);
+  std::cout << "success     " << (d["success"].get<bool>() ? "yes" : "no") << "\n";
+}
+
+}  // namespace
+
+void add_plan_hand_command(CLI::App& app) {
+  auto a = std::make_shared<PlanHandArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "plan-hand", "three-finger BarrettHand grasp: force-closure triplet and hand pose (seed 001)");
+  cmd->add_option("MODEL", a->model.path,
+                  "point cloud with normals (PLY, PCD, XYZ) or model (STEP, STL, OBJ, ...)")
+      ->required();
+  cmd->add_option("--unit", a->model.unit, "length unit of files that carry none (m, cm, mm, in, ft)");
+  cmd->add_option("--friction", a->friction, "Coulomb friction coefficient mu")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "random seed (surface samples, DPSO)")->capture_default_str();
+  cmd->add_option("--samples", a->samples, "surface samples of a mesh / points used of a cloud")
+      ->check(CLI::Range(std::size_t{3}, std::size_t{1000000}))
+      ->capture_default_str();
+  cmd->add_option("--labels", a->labels,
+                  "per-triangle labels (handle/body, as prehend synth objects writes): "
+                  "fingertips only on handle triangles");
+  cmd->add_option("--tip-tolerance", a->tip_tolerance_m,
+                  "success: fingertip-to-contact distance at most this, metres")
+      ->capture_default_str();
+  cmd->add_option("--json", a->json_out, "write the plan as JSON to this file ('-': stdout)");
+  cmd->add_option("--html", a->html_out, "write a 3-D view of hand and object (one HTML file)");
+  cmd->callback([a] {
+    if (!(std::isfinite(a->friction) && a->friction >= 0 && a->friction <= 10))
+      throw InputError("--friction", "must be a number in [0, 10]");
+    if (!(std::isfinite(a->tip_tolerance_m) && a->tip_tolerance_m > 0 && a->tip_tolerance_m < 1))
+      throw InputError("--tip-tolerance", "must be a length in (0, 1) metres");
+    const auto start = std::chrono::steady_clock::now();
+    const Input in = load(*a);
+    robot::PlanHandOptions o;
+    o.friction.mu = a->friction;
+    o.search.seed = a->seed;
+    o.hand.tip_tolerance_m = a->tip_tolerance_m;
+    o = robot::resolved(o);
+    const robot::HandPlan plan = robot::plan_hand(in.graspable, in.cloud, o);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const json d = plan_json(*a, in, plan, o, seconds);
+    if (!a->json_out.empty()) {
+      if (a->json_out == "-") {
+        std::cout << d.dump(2) << "\n";
+      } else {
+        std::ofstream f(a->json_out);
+        if (!f) throw InputError(a->json_out, "cannot write the JSON file");
+        f << d.dump(2) << "\n";
+      }
+    }
+    if (!a->html_out.empty()) {
+      json view = d;
+      json pts = json::array(), flags = json::array();
+      const std::size_t n = in.cloud.size(), m = std::min<std::size_t>(n, 6000);
+      for (std::size_t i = 0; i < m; ++i) pts.push_back(to_json(in.cloud[i * n / m]));
+      json graspable = json::array();
+      const std::size_t gn = in.graspable.size(), gm = std::min<std::size_t>(gn, 3000);
+      for (std::size_t i = 0; i < gm; ++i) graspable.push_back(to_json(in.graspable[i * gn / gm].position_m));
+      view["cloud"] = pts;
+      view["graspable"] = graspable;
+      io::write_html_report(a->html_out, "prehend plan-hand: " + a->model.path, "plan_hand", view);
+    }
+    if (a->json_out != "-") print_summary(d);
+  });
+}
+
+}  // namespace prehend::cli

@@ -1,0 +1,169 @@
+// prehend predict MODEL [--model FILE] [--samples N] [--top K] [--seed S] [--json OUT]
+// [--html OUT] [--png OUT]: the top K two-hand grasps (seed 000, Fig. 6), docs/predict.md.
+// Read -> canonical frame -> twohand::predict -> back to the input's frame and unit -> outputs.
+#include "model_options.h"
+#include "prehend/cli/commands.h"
+#include "prehend/body/person.h"
+#include "prehend/comfort/assess.h"
+#include "prehend/error.h"
+#include "prehend/geometry/mass_properties.h"
+#include "prehend/geometry/frame.h"
+#include "prehend/io/html_report.h"
+#include "prehend/io/read_model.h"
+#include "prehend/learn/model_file.h"
+#include "prehend/twohand/predict.h"
+#include "prehend/twohand/render.h"
+#include "prehend/twohand/report.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+namespace prehend::cli {
+namespace {
+
+struct PredictArgs {
+  ModelArgs model;
+  std::string classifier_file;
+  twohand::PredictOptions options;
+  std::optional<std::string> json_out, html_out, png_out;
+  bool quiet = false;
+  bool comfort = false;  // --comfort: RULA, ISO ranges, NIOSH per grasp (docs/comfort.md)
+  std::string person = "male-p50";
+  double density_kg_m3 = 1000;
+  std::optional<double> mass_kg;
+};
+
+// The bundled model: $PREHEND_MODEL when set, else the source tree's models/default.model.json.
+std::string default_model_file() {
+  if (const char* path = std::getenv("PREHEND_MODEL"); path != nullptr && *path != '\0') return path;
+#ifdef PREHEND_DEFAULT_MODEL_FILE
+  return PREHEND_DEFAULT_MODEL_FILE;
+#else
+  return "models/default.model.json";
+#endif
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  if (path == "-") {
+    std::cout << text;
+    return;
+  }
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw InputError(path, "cannot write the file");
+  out << text;
+  out.flush();
+  if (!out) throw InputError(path, "cannot write the file (disk full?)");
+}
+
+// --comfort: each grasp's posture scores (comfort::assess) from the canonical-frame palms, the
+// object's mass from --mass or --density x the solid's volume.
+void add_comfort(nlohmann::ordered_json& report, const PredictArgs& args,
+                 const geometry::TriangleMesh& canonical, bool closed,
+                 const twohand::TwoHandResult& in_canonical) {
+  const body::Person person = body::person_from_name(args.person);
+  const geometry::MassProperties mp = geometry::mass_properties(canonical, closed);
+  comfort::HeldObject object;
+  object.centroid_m = in_canonical.centre_of_mass;
+  object.box_m = geometry::bounding_box(canonical.vertices);
+  if (args.mass_kg) {
+    if (!(std::isfinite(*args.mass_kg) && *args.mass_kg >= 0)) throw InputError("--mass", "must be a mass in kg, >= 0");
+    object.mass_kg = *args.mass_kg;
+  } else {
+    if (!(std::isfinite(args.density_kg_m3) && args.density_kg_m3 > 0))
+      throw InputError("--density", "must be a positive number of kg/m^3");
+    if (!mp.closed) throw InputError(args.model.path, "an open mesh has no volume: give --comfort a --mass");
+    object.mass_kg = args.density_kg_m3 * mp.volume_m3;
+  }
+  report["comfort"] = {{"person", args.person}, {"mass_kg", object.mass_kg}};
+  for (std::size_t i = 0; i < in_canonical.grasps.size() && i < report["grasps"].size(); ++i) {
+    const twohand::Grasp& g = in_canonical.grasps[i];
+    const comfort::GraspComfort c = comfort::assess(person, comfort::ComfortOptions{}, object,
+                                                    {g.right.position, g.right.normal},
+                                                    {g.left.position, g.left.normal});
+    report["grasps"][i]["comfort"] = comfort::to_json(c, /*with_posture=*/false);
+  }
+}
+
+void run(const PredictArgs& args) {
+  const geometry::Frame model_frame = frame(args.model);
+  const learn::LoadedClassifier loaded = learn::load_classifier(args.classifier_file);
+  if (loaded.envelope.feature_definition != learn::kPairFeaturesDefinition)
+    throw InputError(args.classifier_file, "model was trained on \"" +
+                                               loaded.envelope.feature_definition +
+                                               "\" features, not seed 000's pair features");
+  const io::Model model = io::read_model(args.model.path, read_options(args.model));
+  if (model.kind != io::ModelKind::Mesh)
+    throw InputError(args.model.path, "predict needs a triangle mesh, not a point cloud");
+  const bool closed = model.repair && model.repair->closed;
+
+  // Into the canonical frame, predict, and back: the one place results change frame and unit.
+  const geometry::CanonicalTransform to_canonical = geometry::canonical_transform(
+      model_frame, geometry::bounding_box(model.mesh.vertices), canonical_options(args.model));
+  const geometry::TriangleMesh canonical = geometry::transformed(model.mesh, to_canonical);
+  const twohand::TwoHandResult in_canonical =
+      twohand::predict(canonical, closed, *loaded.classifier, args.options);
+  twohand::TwoHandResult result =
+      twohand::to_input_frame(in_canonical, to_canonical, model.metres_per_unit);
+  for (const std::string& w : model.warnings) result.warnings.insert(result.warnings.begin(), w);
+
+  twohand::ReportContext context;
+  context.model_path = args.model.path;
+  context.unit = model.unit;
+  context.frame = model_frame;
+  context.classifier_name = loaded.envelope.classifier;
+  context.classifier_file = args.classifier_file;
+  context.triangles = model.mesh.num_triangles();
+  nlohmann::ordered_json report = twohand::result_json(result, context);
+  if (args.comfort) add_comfort(report, args, canonical, closed, in_canonical);
+
+  if (!args.quiet) std::cout << twohand::result_table(result, context);
+  if (args.json_out) write_text(*args.json_out, report.dump(2) + "\n");
+  if (args.html_out) {
+    geometry::TriangleMesh in_unit = model.mesh;
+    for (geometry::Vec3& v : in_unit.vertices) v /= model.metres_per_unit;
+    io::write_html_report(*args.html_out, "Prehend two-hand grasps: " + args.model.path, "predict",
+                          twohand::viewer_json(report, in_unit));
+  }
+  if (args.png_out)
+    twohand::write_png(*args.png_out, twohand::render_grasps(canonical, in_canonical.grasps));
+}
+
+}  // namespace
+
+void add_predict_command(CLI::App& app) {
+  auto args = std::make_shared<PredictArgs>();
+  args->classifier_file = default_model_file();
+  CLI::App* command =
+      app.add_subcommand("predict", "the top K two-hand grasps (right and left palm) on a model");
+  add_model_options(*command, args->model);
+  command->add_option("--model", args->classifier_file, "trained classifier (prehend train)")
+      ->capture_default_str();
+  command->add_option("--samples", args->options.samples, "surface samples (blue noise)")
+      ->capture_default_str();
+  command->add_option("--top", args->options.top_k, "grasps to return")->capture_default_str();
+  command->add_option("--seed", args->options.seed, "seed of the surface sampling")
+      ->capture_default_str();
+  command->add_option("--nms-radius", args->options.nms_radius_rel,
+                      "grasps closer than this x the model's size at both palms are one")
+      ->capture_default_str();
+  command->add_option("--max-spread", args->options.max_spread_m,
+                      "skip pairs further apart than this (m); 0: the largest grip span")
+      ->capture_default_str();
+  command->add_option("--threads", args->options.threads, "0: all cores")->capture_default_str();
+  command->add_option("--json", args->json_out, "write the result as JSON (- for stdout)");
+  command->add_option("--html", args->html_out, "write an interactive HTML viewer");
+  command->add_option("--png", args->png_out, "write a picture (PNG)");
+  command->add_flag("--quiet", args->quiet, "no table on stdout");
+  command->add_flag("--comfort", args->comfort, "add RULA, ISO 11064-4 ranges and NIOSH scores per grasp");
+  command->add_option("--person", args->person, "--comfort: who lifts it (male-p50, female-p5, ...)")
+      ->capture_default_str();
+  command->add_option("--density", args->density_kg_m3, "--comfort: kg/m^3 for the load")->capture_default_str();
+  command->add_option("--mass", args->mass_kg, "--comfort: the load in kg (instead of --density)");
+  command->callback([args] { run(*args); });
+}
+
+}  // namespace prehend::cli

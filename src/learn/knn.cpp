@@ -1,0 +1,144 @@
+// k-nearest neighbours as WEKA 3.6's IBk builds it by default (docs/learning.md): k = 1,
+// Euclidean distance over attributes normalised by their training range, no distance
+// weighting, neighbours tied with the k-th distance included, and the class distribution
+// started at 1/n per class (IBk's makeDistribution) before the neighbours' votes are added.
+// One difference: IBk also widens its ranges with every test row it sees; ours keep the
+// training ranges, so a prediction does not depend on the order rows are scored in.
+// nanoflann's k-d tree finds the neighbours.
+#include "common.h"
+#include "factories.h"
+#include "prehend/geometry/parallel.h"
+
+#include <nanoflann.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace prehend::learn {
+namespace {
+
+using detail::json;
+
+struct RowsAdaptor {
+  const Matrix* rows = nullptr;
+  std::size_t kdtree_get_point_count() const { return static_cast<std::size_t>(rows->rows()); }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*rows)(i, dim); }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, RowsAdaptor>,
+                                                 RowsAdaptor, -1, std::uint32_t>;
+
+class Knn final : public Classifier {
+ public:
+  explicit Knn(const json& overrides) {
+    detail::Params p(overrides, "knn");
+    k_ = static_cast<int>(p.integer("k", 1, 1, 100000));
+    p.done();
+    params_ = p.all();
+  }
+  std::string name() const override { return "knn"; }
+  json params() const override { return params_; }
+
+  void fit(const Matrix& X, std::span<const int> y) override {
+    detail::check_fit_input(X, y, "knn");
+    detail::MinMaxScaler scaler;
+    scaler.fit(X, 0.0, 1.0);
+    build(scaler, scaler.transform(X), std::vector<int>(y.begin(), y.end()));
+  }
+
+  std::vector<double> predict_proba(const Matrix& X, unsigned threads) const override {
+    PREHEND_CHECK(tree_, "knn: predict before fit or load");
+    detail::check_predict_input(X, rows_.cols(), "knn");
+    std::vector<double> out(X.rows());
+    const std::size_t n = static_cast<std::size_t>(rows_.rows());
+    const std::size_t want = std::min<std::size_t>(n, static_cast<std::size_t>(k_) + 8);
+    const double prior = 1.0 / static_cast<double>(std::max<std::size_t>(1, n));
+    geometry::parallel_for(X.rows(), threads, 1024, [&](std::size_t b, std::size_t e, unsigned) {
+      std::vector<double> q(rows_.cols());
+      std::vector<std::uint32_t> idx(want);
+      std::vector<double> d2(want);
+      for (std::size_t r = b; r < e; ++r) {
+        for (Eigen::Index c = 0; c < rows_.cols(); ++c) q[c] = scaler_.apply(X(r, c), c);
+        std::size_t found = tree_->knnSearch(q.data(), want, idx.data(), d2.data());
+        // All neighbours at the k-th distance count (WEKA keeps ties); widen the search when
+        // the ties may go past what was asked for.
+        std::vector<std::uint32_t> big_idx;
+        std::vector<double> big_d2;
+        const std::uint32_t* ids = idx.data();
+        const double* ds = d2.data();
+        if (found == want && want < n && found > static_cast<std::size_t>(k_) &&
+            d2[found - 1] == d2[k_ - 1]) {
+          big_idx.resize(n);
+          big_d2.resize(n);
+          found = tree_->knnSearch(q.data(), n, big_idx.data(), big_d2.data());
+          ids = big_idx.data();
+          ds = big_d2.data();
+        }
+        double votes[2] = {prior, prior};
+        const std::size_t kk = std::min<std::size_t>(found, static_cast<std::size_t>(k_));
+        std::size_t used = kk;
+        while (used < found && kk > 0 && ds[used] == ds[kk - 1]) ++used;
+        for (std::size_t i = 0; i < used; ++i) votes[labels_[ids[i]]] += 1.0;
+        out[r] = votes[1] / (votes[0] + votes[1]);
+      }
+    });
+    return out;
+  }
+
+  json save_payload() const override {
+    PREHEND_CHECK(tree_, "knn: save before fit or load");
+    std::vector<double> flat(rows_.data(), rows_.data() + rows_.size());
+    return {{"columns", rows_.cols()}, {"scaler", scaler_.to_json()}, {"rows", flat}, {"labels", labels_}};
+  }
+  void load_payload(const json& payload) override {
+    const Eigen::Index cols = detail::payload_columns(payload, "knn");
+    detail::MinMaxScaler scaler;
+    std::vector<double> flat;
+    std::vector<int> labels;
+    try {
+      scaler.from_json(payload.at("scaler"), cols, "knn");
+      flat = payload.at("rows").get<std::vector<double>>();
+      labels = payload.at("labels").get<std::vector<int>>();
+    } catch (const json::exception& e) {
+      throw InputError("knn", std::string("payload unusable: ") + e.what());
+    }
+    if (labels.empty() || flat.size() != labels.size() * static_cast<std::size_t>(cols))
+      throw InputError("knn", "payload rows and labels do not match");
+    for (int v : labels)
+      if (v != 0 && v != 1) throw InputError("knn", "payload holds a label other than 0 or 1");
+    Matrix rows = Eigen::Map<const Matrix>(flat.data(), static_cast<Eigen::Index>(labels.size()), cols);
+    if (!rows.allFinite()) throw InputError("knn", "payload holds a value that is not finite");
+    build(scaler, std::move(rows), std::move(labels));
+  }
+
+ private:
+  void build(const detail::MinMaxScaler& scaler, Matrix rows, std::vector<int> labels) {
+    scaler_ = scaler;
+    rows_ = std::move(rows);
+    labels_ = std::move(labels);
+    adaptor_ = std::make_unique<RowsAdaptor>();
+    adaptor_->rows = &rows_;
+    tree_ = std::make_unique<Tree>(static_cast<int>(rows_.cols()), *adaptor_,
+                                   nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  }
+
+  int k_ = 1;
+  json params_;
+  detail::MinMaxScaler scaler_;
+  Matrix rows_;  // normalised training rows
+  std::vector<int> labels_;
+  std::unique_ptr<RowsAdaptor> adaptor_;
+  std::unique_ptr<Tree> tree_;
+};
+
+}  // namespace
+
+std::unique_ptr<Classifier> make_knn(const nlohmann::json& params) {
+  return std::make_unique<Knn>(params);
+}
+
+}  // namespace prehend::learn

@@ -1,0 +1,284 @@
+// Random Forest and MLP from OpenCV ml, with WEKA 3.6's defaults (docs/learning.md):
+// - random-forest: 100 trees (Debian's WEKA 3.6.14), int(log2(M)) + 1 features tried per split,
+//   unlimited depth, bootstrap samples; P(1) is the share of trees voting 1.
+// - mlp: one hidden layer of (attributes + classes) / 2 sigmoid units ("a"), back-propagation
+//   with learning rate 0.3 and momentum 0.2 for 500 epochs, inputs mapped to [-1, 1] by the
+//   training range inside the model (WEKA's normalizeAttributes).
+// Both are saved as OpenCV's own JSON text (cv::FileStorage in memory) inside our payload.
+#include "common.h"
+#include "factories.h"
+#include "prehend/geometry/parallel.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/ml.hpp>
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <sstream>
+
+namespace prehend::learn {
+namespace {
+
+using detail::json;
+
+cv::Mat to_float_mat(const Matrix& X, Eigen::Index begin, Eigen::Index end) {
+  cv::Mat m(static_cast<int>(end - begin), static_cast<int>(X.cols()), CV_32F);
+  for (Eigen::Index r = begin; r < end; ++r)
+    for (Eigen::Index c = 0; c < X.cols(); ++c)
+      m.at<float>(static_cast<int>(r - begin), static_cast<int>(c)) = static_cast<float>(X(r, c));
+  return m;
+}
+
+std::string to_string(const cv::Ptr<cv::ml::StatModel>& model) {
+  cv::FileStorage fs(".json", cv::FileStorage::WRITE | cv::FileStorage::MEMORY |
+                                  cv::FileStorage::FORMAT_JSON);
+  fs << "model" << "{";  // one named top-level map, as cv::Algorithm::save writes it
+  model->write(fs);
+  fs << "}";
+  return fs.releaseAndGetString();
+}
+
+template <class Model>
+cv::Ptr<Model> from_string(const json& payload, const std::string& who) {
+  const auto it = payload.find("opencv");
+  if (it == payload.end() || !it->is_string()) throw InputError(who, "payload has no \"opencv\" model text");
+  cv::Ptr<Model> model;
+  try {
+    model = cv::Algorithm::loadFromString<Model>(it->get<std::string>(), "model");
+  } catch (const cv::Exception& e) {
+    throw InputError(who, std::string("payload OpenCV model unreadable: ") + e.err);
+  }
+  if (!model || !model->isTrained()) throw InputError(who, "payload OpenCV model is empty");
+  return model;
+}
+
+// ---- Random Forest --------------------------------------------------------------------------
+
+class RandomForest final : public Classifier {
+ public:
+  explicit RandomForest(const json& overrides) {
+    detail::Params p(overrides, "random-forest");
+    trees_ = static_cast<int>(p.integer("trees", 100, 1, 100000));
+    features_ = static_cast<int>(p.integer("features", 0, 0, 100000));  // 0: int(log2 M) + 1
+    max_depth_ = static_cast<int>(p.integer("max_depth", 0, 0, 10000));  // 0: unlimited
+    seed_ = p.integer("seed", 1, 0, LLONG_MAX);
+    p.done();
+    params_ = p.all();
+  }
+  std::string name() const override { return "random-forest"; }
+  json params() const override { return params_; }
+
+  void fit(const Matrix& X, std::span<const int> y) override {
+    detail::check_fit_input(X, y, "random-forest");
+    const int m = static_cast<int>(X.cols());
+    const int k = features_ > 0 ? std::min(features_, m)
+                                : static_cast<int>(std::log2(static_cast<double>(m))) + 1;
+    cv::Mat labels(static_cast<int>(y.size()), 1, CV_32S);
+    for (std::size_t i = 0; i < y.size(); ++i) labels.at<int>(static_cast<int>(i)) = y[i];
+    auto rt = cv::ml::RTrees::create();
+    rt->setMaxDepth(max_depth_ > 0 ? max_depth_ : 1000);
+    rt->setMinSampleCount(2);  // a node with one instance is a leaf (WEKA's minNum 1)
+    rt->setRegressionAccuracy(0);
+    rt->setUseSurrogates(false);
+    rt->setMaxCategories(2);
+    rt->setCVFolds(0);
+    rt->setUse1SERule(false);
+    rt->setTruncatePrunedTree(false);
+    rt->setPriors(cv::Mat());
+    rt->setCalculateVarImportance(false);
+    rt->setActiveVarCount(std::min(k, m));
+    rt->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, trees_, 0));
+    cv::theRNG().state = static_cast<std::uint64_t>(seed_) * 2654435761ULL + 1;
+    auto data = cv::ml::TrainData::create(to_float_mat(X, 0, X.rows()), cv::ml::ROW_SAMPLE, labels);
+    // Both classes as categorical responses even when one is missing from this sample.
+    if (!rt->train(data)) throw InputError("random-forest", "OpenCV could not train the forest");
+    set_model(rt, static_cast<Eigen::Index>(m));
+  }
+
+  std::vector<double> predict_proba(const Matrix& X, unsigned threads) const override {
+    PREHEND_CHECK(model_, "random-forest: predict before fit or load");
+    detail::check_predict_input(X, columns_, "random-forest");
+    std::vector<double> out(X.rows());
+    geometry::parallel_for(X.rows(), threads, 4096, [&](std::size_t b, std::size_t e, unsigned) {
+      cv::Mat votes;
+      model_->getVotes(to_float_mat(X, b, e), votes, 0);
+      // Row 0 holds the class labels, then one row of vote counts per sample.
+      int col1 = -1;
+      for (int c = 0; c < votes.cols; ++c)
+        if (votes.at<int>(0, c) == 1) col1 = c;
+      for (std::size_t r = b; r < e; ++r) {
+        double total = 0, ones = 0;
+        for (int c = 0; c < votes.cols; ++c) {
+          const int v = votes.at<int>(static_cast<int>(r - b) + 1, c);
+          total += v;
+          if (c == col1) ones += v;
+        }
+        out[r] = total > 0 ? ones / total : 0.0;
+      }
+    });
+    return out;
+  }
+
+  json save_payload() const override {
+    PREHEND_CHECK(model_, "random-forest: save before fit or load");
+    return {{"columns", columns_}, {"opencv", text_}};
+  }
+  void load_payload(const json& payload) override {
+    const Eigen::Index cols = detail::payload_columns(payload, "random-forest");
+    auto rt = from_string<cv::ml::RTrees>(payload, "random-forest");
+    if (rt->getVarCount() != cols) throw InputError("random-forest", "payload column count disagrees");
+    model_ = rt;
+    columns_ = cols;
+    text_ = payload.at("opencv").get<std::string>();
+  }
+
+ private:
+  // Keeps the model as it reads back from its text, so a loaded copy predicts identically.
+  void set_model(const cv::Ptr<cv::ml::RTrees>& rt, Eigen::Index cols) {
+    load_payload(json{{"columns", cols}, {"opencv", to_string(rt)}});
+  }
+
+  int trees_ = 100, features_ = 0, max_depth_ = 0;
+  long long seed_ = 1;
+  json params_;
+  cv::Ptr<cv::ml::RTrees> model_;
+  Eigen::Index columns_ = 0;
+  std::string text_;
+};
+
+// ---- MLP ------------------------------------------------------------------------------------
+
+// WEKA's -H syntax: comma-separated layer sizes, each a number or a wildcard
+// ('a' = (attributes + classes) / 2, 'i' = attributes, 'o' = classes, 't' = attributes + classes).
+std::vector<int> hidden_layers(const std::string& spec, int attributes, int classes) {
+  std::vector<int> sizes;
+  std::stringstream in(spec);
+  for (std::string tok; std::getline(in, tok, ',');) {
+    tok.erase(0, tok.find_first_not_of(' '));
+    tok.erase(tok.find_last_not_of(' ') + 1);
+    int n = 0;
+    if (tok == "a") n = (attributes + classes) / 2;
+    else if (tok == "i") n = attributes;
+    else if (tok == "o") n = classes;
+    else if (tok == "t") n = attributes + classes;
+    else {
+      std::size_t used = 0;
+      try {
+        n = std::stoi(tok, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != tok.size() || n < 1 || n > 10000)
+        throw InputError("mlp", "parameter hidden '" + spec +
+                                    "': each layer is a count 1-10000 or one of a, i, o, t");
+    }
+    sizes.push_back(std::max(1, n));
+  }
+  if (sizes.empty() || sizes.size() > 64) throw InputError("mlp", "parameter hidden '" + spec + "' names no layers");
+  return sizes;
+}
+
+class Mlp final : public Classifier {
+ public:
+  explicit Mlp(const json& overrides) {
+    detail::Params p(overrides, "mlp");
+    hidden_ = p.text("hidden", "a");
+    hidden_layers(hidden_, 6, 2);  // validates the syntax now
+    learning_rate_ = p.number("learning_rate", 0.3, 1e-9, 10);
+    momentum_ = p.number("momentum", 0.2, 0, 1);
+    epochs_ = static_cast<int>(p.integer("epochs", 500, 1, 1000000));
+    seed_ = p.integer("seed", 0, 0, LLONG_MAX);
+    p.done();
+    params_ = p.all();
+  }
+  std::string name() const override { return "mlp"; }
+  json params() const override { return params_; }
+
+  void fit(const Matrix& X, std::span<const int> y) override {
+    detail::check_fit_input(X, y, "mlp");
+    const int m = static_cast<int>(X.cols());
+    scaler_.fit(X, -1.0, 1.0);
+    const Matrix Z = scaler_.transform(X);
+    cv::Mat targets(static_cast<int>(y.size()), 2, CV_32F, cv::Scalar(0));
+    for (std::size_t i = 0; i < y.size(); ++i) targets.at<float>(static_cast<int>(i), y[i]) = 1.f;
+    const std::vector<int> hidden = hidden_layers(hidden_, m, 2);
+    cv::Mat layers(static_cast<int>(hidden.size()) + 2, 1, CV_32S);
+    layers.at<int>(0) = m;
+    for (std::size_t i = 0; i < hidden.size(); ++i) layers.at<int>(static_cast<int>(i) + 1) = hidden[i];
+    layers.at<int>(layers.rows - 1) = 2;
+    auto ann = cv::ml::ANN_MLP::create();
+    ann->setLayerSizes(layers);
+    ann->setActivationFunction(cv::ml::ANN_MLP::SIGMOID_SYM, 0, 0);
+    ann->setTrainMethod(cv::ml::ANN_MLP::BACKPROP, learning_rate_, momentum_);
+    ann->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, epochs_, 0));
+    cv::theRNG().state = static_cast<std::uint64_t>(seed_) * 2654435761ULL + 1;
+    auto data = cv::ml::TrainData::create(to_float_mat(Z, 0, Z.rows()), cv::ml::ROW_SAMPLE, targets);
+    if (!ann->train(data, cv::ml::ANN_MLP::NO_INPUT_SCALE))
+      throw InputError("mlp", "OpenCV could not train the network");
+    load_payload(json{{"columns", m}, {"scaler", scaler_.to_json()}, {"opencv", to_string(ann)}});
+  }
+
+  std::vector<double> predict_proba(const Matrix& X, unsigned threads) const override {
+    PREHEND_CHECK(model_, "mlp: predict before fit or load");
+    detail::check_predict_input(X, columns_, "mlp");
+    std::vector<double> out(X.rows());
+    geometry::parallel_for(X.rows(), threads, 8192, [&](std::size_t b, std::size_t e, unsigned) {
+      cv::Mat in(static_cast<int>(e - b), static_cast<int>(columns_), CV_32F);
+      for (std::size_t r = b; r < e; ++r)
+        for (Eigen::Index c = 0; c < columns_; ++c)
+          in.at<float>(static_cast<int>(r - b), static_cast<int>(c)) =
+              static_cast<float>(scaler_.apply(X(r, c), c));
+      cv::Mat result;
+      model_->predict(in, result);
+      for (std::size_t r = b; r < e; ++r) {
+        // WEKA clips each output to [0, 1] and normalises the two.
+        const double o0 = std::clamp<double>(result.at<float>(static_cast<int>(r - b), 0), 0, 1);
+        const double o1 = std::clamp<double>(result.at<float>(static_cast<int>(r - b), 1), 0, 1);
+        out[r] = o0 + o1 > 0 ? o1 / (o0 + o1) : 0.5;
+      }
+    });
+    return out;
+  }
+
+  json save_payload() const override {
+    PREHEND_CHECK(model_, "mlp: save before fit or load");
+    return {{"columns", columns_}, {"scaler", scaler_.to_json()}, {"opencv", text_}};
+  }
+  void load_payload(const json& payload) override {
+    const Eigen::Index cols = detail::payload_columns(payload, "mlp");
+    if (!payload.contains("scaler")) throw InputError("mlp", "payload has no \"scaler\"");
+    detail::MinMaxScaler scaler;
+    scaler.from_json(payload.at("scaler"), cols, "mlp");
+    auto ann = from_string<cv::ml::ANN_MLP>(payload, "mlp");
+    const cv::Mat layers = ann->getLayerSizes();
+    if (layers.total() < 2 || layers.at<int>(0) != cols || layers.at<int>(static_cast<int>(layers.total()) - 1) != 2)
+      throw InputError("mlp", "payload network does not match the column count");
+    model_ = ann;
+    scaler_ = scaler;
+    columns_ = cols;
+    text_ = payload.at("opencv").get<std::string>();
+  }
+
+ private:
+  std::string hidden_ = "a";
+  double learning_rate_ = 0.3, momentum_ = 0.2;
+  int epochs_ = 500;
+  long long seed_ = 0;
+  json params_;
+  detail::MinMaxScaler scaler_;
+  cv::Ptr<cv::ml::ANN_MLP> model_;
+  Eigen::Index columns_ = 0;
+  std::string text_;
+};
+
+}  // namespace
+
+std::unique_ptr<Classifier> make_random_forest(const nlohmann::json& params) {
+  return std::make_unique<RandomForest>(params);
+}
+std::unique_ptr<Classifier> make_mlp(const nlohmann::json& params) {
+  return std::make_unique<Mlp>(params);
+}
+
+}  // namespace prehend::learn

@@ -1,0 +1,99 @@
+#include "prehend/robot/plan_hand.h"
+
+#include "prehend/error.h"
+#include "prehend/geometry/parallel.h"
+
+#include <algorithm>
+#include <string>
+
+namespace prehend::robot {
+
+PlanHandOptions resolved(const PlanHandOptions& options) {
+  PlanHandOptions o = options;
+  o.search.friction = o.friction;
+  if (o.area_from_hand) {
+    const AreaRange a = fingertip_area_range(o.hand.hand);
+    o.search.cost.min_area_m2 = a.min_m2;
+    o.search.cost.max_area_m2 = a.max_m2;
+  }
+  return o;
+}
+
+HandPlan plan_hand(std::span<const Contact> graspable, std::span<const Vec3> cloud_m,
+                   const PlanHandOptions& options) {
+  if (graspable.size() < 3)
+    throw InputError("graspable points", "need at least 3, got " + std::to_string(graspable.size()));
+  if (cloud_m.empty()) throw InputError("point cloud", "no points");
+  const PlanHandOptions o = resolved(options);
+  const CloudEllipsoid ellipsoid = cloud_ellipsoid(cloud_m);
+  double max_radius_m = 0;
+  for (const Vec3& p : cloud_m) max_radius_m = std::max(max_radius_m, (p - ellipsoid.mean_m).norm());
+
+  HandPlan best;
+  bool have = false;
+  for (int a = 0; a < std::max(1, o.attempts); ++a) {
+    TripletSearchOptions s = o.search;
+    s.seed = o.search.seed + static_cast<std::uint64_t>(a);
+    HandPlan plan;
+    plan.search = dpso_triplet_search(graspable, s);
+    plan.triplet = plan.search.best;
+    for (int k = 0; k < 3; ++k) plan.contacts[k] = graspable[plan.triplet[k]];
+    plan.quality = wrench_hull_quality(
+        plan.contacts, o.friction,
+        {.cone_edges = o.cone_edges, .centroid_m = ellipsoid.mean_m,
+         .torque_length_m = std::max(max_radius_m, 1e-9)});
+    plan.hand = configure_hand(plan.contacts, cloud_m, o.hand);
+    plan.attempts = a + 1;
+    plan.success = plan.search.found() && plan.hand.success;
+    const bool better = !have || (plan.success && !best.success) ||
+                        (plan.success == best.success &&
+                         plan.search.found() > best.search.found()) ||
+                        (plan.success == best.success && plan.search.found() == best.search.found() &&
+                         plan.hand.objective_m < best.hand.objective_m);
+    if (better) {
+      const int attempts = plan.attempts;
+      best = plan;
+      best.attempts = attempts;
+      have = true;
+    }
+    best.attempts = a + 1;
+    if (best.success) break;
+  }
+  return best;
+}
+
+std::vector<CollectedConfiguration> collect_configurations(std::span<const GraspablePart> parts,
+                                                           int per_part,
+                                                           const PlanHandOptions& options,
+                                                           unsigned threads) {
+  const PlanHandOptions o = resolved(options);
+  std::vector<std::vector<CollectedConfiguration>> per(parts.size());
+  geometry::parallel_for(parts.size(), threads, 1, [&](std::size_t begin, std::size_t end, unsigned) {
+    for (std::size_t p = begin; p < end; ++p) {
+      const GraspablePart& part = parts[p];
+      if (part.graspable.size() < 3 || part.cloud_m.empty()) continue;
+      for (int i = 0; i < per_part; ++i) {
+        TripletSearchOptions s = o.search;
+        s.seed = o.search.seed * 1000003ULL + p * 7919ULL + static_cast<std::uint64_t>(i);
+        const TripletSearchResult r = dpso_triplet_search(part.graspable, s);
+        if (!r.found()) continue;
+        Triplet c;
+        for (int k = 0; k < 3; ++k) c[k] = part.graspable[r.best[k]];
+        const HandConfiguration h = configure_hand(c, part.cloud_m, o.hand);
+        if (!h.success) continue;
+        CollectedConfiguration cc;
+        cc.part = static_cast<int>(p);
+        cc.hand = h;
+        cc.sample.orientation = h.pose.orientation;
+        cc.sample.wrist_position_m = h.pose.wrist_position_m;
+        for (int k = 0; k < 3; ++k) cc.sample.contacts[k] = c[h.contact_of_finger[k]];
+        per[p].push_back(cc);
+      }
+    }
+  });
+  std::vector<CollectedConfiguration> all;
+  for (auto& v : per) all.insert(all.end(), v.begin(), v.end());
+  return all;
+}
+
+}  // namespace prehend::robot

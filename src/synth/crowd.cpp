@@ -1,0 +1,369 @@
+// The simulated crowd: pair proposals, the labelling loop through data::GraspDatabase, and the
+// registration of a synthetic catalogue (docs/annotator.md).
+#include "prehend/synth/crowd.h"
+
+#include "prehend/data/model_file.h"
+#include "prehend/error.h"
+#include "prehend/geometry/sampling.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+
+namespace prehend::synth {
+namespace {
+
+// SplitMix64: independent seeds for per-model streams from one crowd seed.
+std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+features::PalmContact contact(const SurfacePool& pool, std::size_t i) {
+  return {pool.points[i], pool.normals[i]};
+}
+
+// The pool point nearest `target` that is not `exclude` and lies at least `min_sep` from
+// `away`; falls back to the nearest one other than `exclude`.
+std::size_t nearest(const SurfacePool& pool, const Vec3& target, std::size_t exclude,
+                    const Vec3& away, double min_sep) {
+  std::size_t best = pool.points.size(), fallback = pool.points.size();
+  double best_d = std::numeric_limits<double>::infinity(), fallback_d = best_d;
+  for (std::size_t i = 0; i < pool.points.size(); ++i) {
+    if (i == exclude) continue;
+    const double d = (pool.points[i] - target).squaredNorm();
+    if (d < fallback_d) fallback_d = d, fallback = i;
+    if ((pool.points[i] - away).norm() >= min_sep && d < best_d) best_d = d, best = i;
+  }
+  return best < pool.points.size() ? best : fallback;
+}
+
+// Indices of the k pool points nearest point `i` (not i itself), nearest first.
+std::vector<std::size_t> k_nearest(const SurfacePool& pool, std::size_t i, std::size_t k) {
+  std::vector<std::pair<double, std::size_t>> d;
+  d.reserve(pool.points.size());
+  for (std::size_t j = 0; j < pool.points.size(); ++j)
+    if (j != i) d.emplace_back((pool.points[j] - pool.points[i]).squaredNorm(), j);
+  k = std::min(k, d.size());
+  std::partial_sort(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), d.end());
+  std::vector<std::size_t> out;
+  for (std::size_t n = 0; n < k; ++n) out.push_back(d[n].second);
+  return out;
+}
+
+// How strongly a person aims a palm at a point with outward normal n: the right palm goes on
+// surfaces facing right (+x) or down (a palm under the object), the left palm on the mirror
+// image; everything else a little.
+double aim_weight(const Vec3& n, bool right, const ProposalOptions& o) {
+  const double side = std::max(0.0, right ? n.x() : -n.x());
+  const double under = std::max(0.0, -n.y());
+  return side * side + o.aim_under * under * under + o.aim_other;
+}
+
+// Index drawn with probability proportional to weights[i] (all >= 0, sum > 0).
+std::size_t weighted_index(const std::vector<double>& weights, geometry::Random& rng) {
+  double total = 0.0;
+  for (double w : weights) total += w;
+  double u = rng.uniform() * total;
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    if (u < weights[i]) return i;
+    u -= weights[i];
+  }
+  return weights.size() - 1;
+}
+
+std::pair<std::size_t, std::size_t> plausible_pair(const ObjectScene& scene,
+                                                   const SurfacePool& pool, geometry::Random& rng,
+                                                   const ProposalOptions& o) {
+  const Vec3& c = scene.centre_of_mass_m;
+  // The right palm: a point on the right half, aimed at by its normal.
+  std::vector<double> weights(pool.points.size(), 0.0);
+  bool any = false;
+  for (std::size_t k = 0; k < pool.points.size(); ++k)
+    if (pool.points[k].x() >= c.x()) {
+      weights[k] = aim_weight(pool.normals[k], true, o);
+      any = true;
+    }
+  if (!any) std::fill(weights.begin(), weights.end(), 1.0);
+  const std::size_t i = weighted_index(weights, rng);
+  // The left palm: near the right palm's mirror image through the centre of mass's x (with
+  // some jitter in height and depth), among the nearest points the one aimed at best.
+  const Vec3& p = pool.points[i];
+  const double jitter = o.mirror_jitter_rel * scene.box.diagonal();
+  const Vec3 target(2.0 * c.x() - p.x(), p.y() + jitter * rng.normal(),
+                    p.z() + jitter * rng.normal());
+  std::vector<std::pair<double, std::size_t>> near;
+  for (std::size_t k = 0; k < pool.points.size(); ++k)
+    if (k != i && (pool.points[k] - p).norm() >= o.min_separation_m)
+      near.emplace_back((pool.points[k] - target).squaredNorm(), k);
+  if (near.empty()) return {i, nearest(pool, target, i, p, o.min_separation_m)};
+  const std::size_t k = std::min(o.mirror_candidates, near.size());
+  std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
+  std::vector<double> left_weights;
+  for (std::size_t n = 0; n < k; ++n)
+    left_weights.push_back(aim_weight(pool.normals[near[n].second], false, o));
+  return {i, near[weighted_index(left_weights, rng)].second};
+}
+
+std::pair<std::size_t, std::size_t> random_pair(const SurfacePool& pool, geometry::Random& rng,
+                                                const ProposalOptions& o) {
+  const std::size_t n = pool.points.size();
+  std::size_t i = 0, j = 1;
+  for (int attempt = 0; attempt < 32; ++attempt) {
+    i = static_cast<std::size_t>(rng.index(n));
+    j = static_cast<std::size_t>(rng.index(n - 1));
+    if (j >= i) ++j;
+    if ((pool.points[i] - pool.points[j]).norm() >= o.min_separation_m) break;
+  }
+  if (pool.points[i].x() < pool.points[j].x()) std::swap(i, j);  // right palm on the right
+  if (rng.uniform() < o.crossed_share) std::swap(i, j);
+  return {i, j};
+}
+
+void check_pool(const SurfacePool& pool) {
+  PREHEND_CHECK(pool.points.size() >= 2 && pool.points.size() == pool.normals.size(),
+                "a proposal needs a pool of at least two points with normals");
+}
+
+// Days since 1970-01-01 to a civil date (Howard Hinnant's algorithm).
+void civil_from_days(std::int64_t z, int& y, unsigned& m, unsigned& d) {
+  z += 719468;
+  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
+  const auto doe = static_cast<unsigned>(z - era * 146097);
+  const unsigned yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const unsigned doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const unsigned mp = (5 * doy + 2) / 153;
+  d = doy - (153 * mp + 2) / 5 + 1;
+  m = mp < 10 ? mp + 3 : mp - 9;
+  y = static_cast<int>(static_cast<std::int64_t>(yoe) + era * 400 + (m <= 2 ? 1 : 0));
+}
+
+std::int64_t to_ms(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1000.0)); }
+
+}  // namespace
+
+const char* to_string(ProposalKind kind) {
+  switch (kind) {
+    case ProposalKind::Plausible:
+      return "plausible";
+    case ProposalKind::NearMiss:
+      return "near-miss";
+    case ProposalKind::Random:
+      return "random";
+  }
+  return "random";
+}
+
+std::string iso8601_utc(std::int64_t unix_ms) {
+  const std::int64_t ms_per_day = 86400000;
+  std::int64_t days = unix_ms / ms_per_day, rest = unix_ms % ms_per_day;
+  if (rest < 0) rest += ms_per_day, --days;
+  int y = 0;
+  unsigned mo = 0, d = 0;
+  civil_from_days(days, y, mo, d);
+  const auto s = static_cast<int>(rest / 1000), ms = static_cast<int>(rest % 1000);
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%04d-%02u-%02uT%02d:%02d:%02d.%03dZ", y, mo, d, s / 3600,
+                (s / 60) % 60, s % 60, ms);
+  return buf;
+}
+
+SurfacePool sample_pool(const ObjectScene& scene, std::size_t count, geometry::Random& rng) {
+  geometry::SampleOptions options;
+  options.blue_noise = true;
+  const geometry::SurfaceSamples samples = geometry::sample_surface(scene.mesh, count, options, rng);
+  return {samples.points, samples.normals};
+}
+
+Proposal propose(ProposalKind kind, const ObjectScene& scene, const SurfacePool& pool,
+                 geometry::Random& rng, const ProposalOptions& o) {
+  check_pool(pool);
+  std::pair<std::size_t, std::size_t> ij;
+  switch (kind) {
+    case ProposalKind::Plausible:
+      ij = plausible_pair(scene, pool, rng, o);
+      break;
+    case ProposalKind::NearMiss: {
+      ij = plausible_pair(scene, pool, rng, o);
+      const bool move_right = rng.uniform() < 0.5;
+      std::size_t& moved = move_right ? ij.first : ij.second;
+      const std::size_t other = move_right ? ij.second : ij.first;
+      std::vector<std::size_t> near = k_nearest(pool, moved, o.near_miss_k);
+      near.erase(std::remove_if(near.begin(), near.end(),
+                                [&](std::size_t n) {
+                                  return n == other || (pool.points[n] - pool.points[other]).norm() <
+                                                           o.min_separation_m;
+                                }),
+                 near.end());
+      if (!near.empty()) moved = near[static_cast<std::size_t>(rng.index(near.size()))];
+      break;
+    }
+    case ProposalKind::Random:
+      ij = random_pair(pool, rng, o);
+      break;
+  }
+  return {contact(pool, ij.first), contact(pool, ij.second), kind};
+}
+
+Annotation annotate(const Annotator& annotator, const ObjectScene& scene, const SurfacePool& pool,
+                    geometry::Random& rng, const CrowdOptions& o) {
+  Annotation out;
+  auto try_kind = [&](ProposalKind kind) {
+    out.proposal = propose(kind, scene, pool, rng, o.proposal);
+    out.label = label(annotator, scene, out.proposal.right, out.proposal.left, rng, o.model);
+  };
+  if (annotator.careless) {
+    try_kind(ProposalKind::Random);
+    return out;
+  }
+  if (rng.uniform() < o.good_intent) {
+    const std::size_t attempts = std::max<std::size_t>(1, o.good_attempts);
+    for (out.candidates = 1;; ++out.candidates) {
+      try_kind(ProposalKind::Plausible);
+      if (out.label.label == 1 || out.candidates == attempts) break;
+    }
+    const double extra = o.retry_seconds * static_cast<double>(out.candidates - 1);
+    out.label.seconds = static_cast<double>(to_ms(out.label.seconds + extra)) / 1000.0;
+  } else {
+    try_kind(rng.uniform() < o.near_miss_share ? ProposalKind::NearMiss : ProposalKind::Random);
+  }
+  return out;
+}
+
+CrowdReport run_crowd(data::GraspDatabase& db, const std::vector<CrowdModel>& models,
+                      const CrowdOptions& o) {
+  if (models.empty()) throw InputError("crowd", "there are no models to label");
+  if (o.annotators == 0) throw InputError("--annotators", "the crowd needs at least one annotator");
+  if (o.pool_points < 2) throw InputError("crowd", "the surface pool needs at least two points");
+  geometry::Random rng(o.seed);
+  const std::vector<Annotator> annotators = draw_annotators(
+      o.annotators, rng, o.population, "sim-s" + std::to_string(o.seed) + "-");
+  for (const Annotator& a : annotators)
+    if (db.find_annotator(a.handle))
+      throw InputError(db.path(), "already holds annotator " + a.handle +
+                                      ": a crowd with seed " + std::to_string(o.seed) +
+                                      " was run into it (use another seed or a new database)");
+
+  std::int64_t clock_ms = o.epoch_unix_s * 1000;
+  CrowdReport report;
+  report.models = models.size();
+  report.annotators = annotators.size();
+  std::vector<std::int64_t> annotator_ids;
+  std::vector<double> cumulative_activity;
+  double total_activity = 0.0;
+  for (const Annotator& a : annotators) {
+    annotator_ids.push_back(db.add_or_get_annotator(a.handle, a.careless, iso8601_utc(clock_ms)));
+    report.careless_annotators += a.careless ? 1 : 0;
+    total_activity += a.activity;
+    cumulative_activity.push_back(total_activity);
+  }
+
+  // One pool per model, from its own stream: the same for every annotator and draw order.
+  std::vector<SurfacePool> pools;
+  std::map<std::int64_t, std::size_t> by_id;
+  for (std::size_t k = 0; k < models.size(); ++k) {
+    geometry::Random pool_rng(mix_seed(o.seed, k));
+    pools.push_back(sample_pool(models[k].scene, o.pool_points, pool_rng));
+    by_id[models[k].model_id] = k;
+  }
+
+  std::vector<data::SyntheticTruth> truth;
+  double seconds_sum = 0.0;
+  for (std::size_t k = 0; k < o.labels; ++k) {
+    const double pick = rng.uniform() * total_activity;
+    const auto who = static_cast<std::size_t>(
+        std::upper_bound(cumulative_activity.begin(), cumulative_activity.end(), pick) -
+        cumulative_activity.begin());
+    const std::size_t ai = std::min(who, annotators.size() - 1);
+
+    data::DrawOptions draw;
+    draw.drawn_at = iso8601_utc(clock_ms);
+    std::int64_t id = db.draw_model(rng, draw);
+    // The database may hold models this crowd does not label: draw again, then fall back.
+    for (int attempt = 0; attempt < 32 && !by_id.count(id); ++attempt) id = db.draw_model(rng, draw);
+    const std::size_t mi = by_id.count(id) ? by_id.at(id)
+                                           : static_cast<std::size_t>(rng.index(models.size()));
+
+    const Annotation a = annotate(annotators[ai], models[mi].scene, pools[mi], rng, o);
+    const std::int64_t submit_ms = clock_ms + to_ms(a.label.seconds);
+    data::GraspRecord g;
+    g.model_id = models[mi].model_id;
+    g.annotator_id = annotator_ids[ai];
+    g.right = a.proposal.right;
+    g.left = a.proposal.left;
+    g.label = a.label.label;
+    g.seconds = a.label.seconds;
+    g.source = data::GraspSource::Synthetic;
+    g.request_id = "synth-crowd:" + std::to_string(o.seed) + ":" + std::to_string(k);
+    g.created_at = iso8601_utc(submit_ms);
+    const data::GraspInsert ins = db.add_grasp(g);
+    truth.push_back({ins.id, a.label.truth.label, a.label.truth.score});
+    clock_ms = submit_ms + to_ms(rng.uniform(o.gap_min_seconds, o.gap_max_seconds));
+
+    ++report.labels;
+    (g.label ? report.good : report.bad) += 1;
+    report.careless_labels += annotators[ai].careless ? 1 : 0;
+    report.truth_good += a.label.truth.label;
+    report.agree_with_truth += g.label == a.label.truth.label ? 1 : 0;
+    seconds_sum += g.seconds;
+  }
+  db.add_synthetic_truth(truth);
+  report.mean_seconds = report.labels ? seconds_sum / static_cast<double>(report.labels) : 0.0;
+  return report;
+}
+
+std::vector<CrowdModel> register_objects(data::GraspDatabase& db, const std::string& objects_dir,
+                                         const CrowdOptions& o) {
+  namespace fs = std::filesystem;
+  const fs::path manifest_path = fs::path(objects_dir) / "manifest.json";
+  std::ifstream in(manifest_path);
+  if (!in)
+    throw InputError(manifest_path.string(),
+                     "cannot read the manifest (write the objects with 'prehend synth objects')");
+  nlohmann::json manifest;
+  try {
+    manifest = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(manifest_path.string(), std::string("not valid JSON: ") + e.what());
+  }
+  if (!manifest.contains("objects") || !manifest["objects"].is_array() ||
+      manifest["objects"].empty())
+    throw InputError(manifest_path.string(), "has no objects");
+
+  std::vector<CrowdModel> out;
+  for (const auto& object : manifest["objects"]) {
+    if (!object.is_object() || !object.contains("name") || !object["name"].is_string() ||
+        !object.contains("stl") || !object["stl"].is_string())
+      throw InputError(manifest_path.string(), "every object needs a name and an stl file");
+    data::ModelFileOptions options;
+    options.name = object["name"].get<std::string>();
+    if (object.contains("family") && object["family"].is_string())
+      options.family = object["family"].get<std::string>();
+    options.synthetic = true;
+    options.added_at = iso8601_utc(o.epoch_unix_s * 1000);
+    const std::string path = (fs::path(objects_dir) / object["stl"].get<std::string>()).string();
+    data::ModelFile file = data::read_model_file(path, options);
+    CrowdModel model;
+    if (const auto known = db.find_model_by_hash(file.record.content_sha256)) {
+      model.model_id = known->id;
+      model.scene = make_scene(known->name, data::canonical_mesh(file.model, *known),
+                               known->centroid_m);
+    } else {
+      model.model_id = db.add_model(file.record);
+      model.scene = make_scene(file.record.name, std::move(file.canonical_mesh),
+                               file.record.centroid_m);
+    }
+    out.push_back(std::move(model));
+  }
+  return out;
+}
+
+}  // namespace prehend::synth

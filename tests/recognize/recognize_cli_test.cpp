@@ -1,0 +1,130 @@
+// prehend train-recognizer / categorize / segment / evaluate-recognition as a user runs them:
+// a small catalogue folder (STL + .labels + manifest, the layout of prehend synth objects) built
+// from primitives, and malformed inputs that must give one stderr line and exit code 2.
+#include "prehend/geometry/primitives.h"
+#include "prehend/io/write_mesh.h"
+#include "support/test_support.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <fstream>
+
+namespace prehend {
+namespace {
+
+using test::run_command;
+
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+// Writes `name`.stl and `name`.labels: a box, with a bar handle above it when `handle`.
+nlohmann::json write_object(const std::filesystem::path& dir, const std::string& name, double scale, bool handle) {
+  geometry::TriangleMesh mesh = geometry::make_box(Eigen::Vector3d(0.3, 0.2, 0.2) * scale);
+  std::vector<std::string> labels(mesh.num_triangles(), "body");
+  if (handle) {
+    const geometry::TriangleMesh bar = geometry::make_box(Eigen::Vector3d(0.25, 0.03, 0.03) * scale,
+                                                          Eigen::Vector3d(0, 0.14 * scale, 0));
+    const auto base = static_cast<std::int32_t>(mesh.vertices.size());
+    mesh.vertices.insert(mesh.vertices.end(), bar.vertices.begin(), bar.vertices.end());
+    for (auto t : bar.triangles) {
+      for (auto& i : t) i += base;
+      mesh.triangles.push_back(t);
+      labels.push_back("handle");
+    }
+  }
+  io::write_stl_binary(mesh, (dir / (name + ".stl")).string());
+  std::ofstream out(dir / (name + ".labels"));
+  for (const auto& l : labels) out << l << '\n';
+  return {{"name", name}, {"family", handle ? "toolbox" : "crate"}, {"stl", name + ".stl"}, {"labels", name + ".labels"}};
+}
+
+class RecognizeCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    nlohmann::json objects = nlohmann::json::array();
+    int i = 0;
+    for (double s : {0.8, 1.0, 1.2, 1.4})
+      for (bool h : {false, true}) objects.push_back(write_object(dir_.dir(), "obj" + std::to_string(i++), s, h));
+    std::ofstream(dir_.path("manifest.json")) << nlohmann::json{{"synthetic", true}, {"objects", objects}}.dump();
+  }
+  test::TempDir dir_{"prehend-recognize-cli"};
+};
+
+TEST_F(RecognizeCli, TrainCategorizeSegmentEvaluate) {
+  const std::string rec = dir_.path("rec.json");
+  auto r = run_command({PREHEND_BIN, "train-recognizer", "--objects", dir_.dir().string(), "--out", rec,
+                        "--interest-points", "200", "--points", "2000", "--k", "1"},
+                       dir_.dir());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("trained on 8 objects, 1 categories with graspable parts"), std::string::npos) << r.out;
+
+  // An unseen toolbox (scale 1.1) from its STL.
+  write_object(dir_.dir(), "new", 1.1, true);
+  r = run_command({PREHEND_BIN, "categorize", dir_.path("new.stl"), "--recognizer", rec, "--json", dir_.path("c.json"),
+                   "--points", "2000"},
+                  dir_.dir());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto cat = nlohmann::json::parse(test::slurp(dir_.path("c.json")));
+  EXPECT_EQ(cat["category"], "toolbox") << r.out;
+
+  r = run_command({PREHEND_BIN, "segment", dir_.path("new.stl"), "--recognizer", rec, "--out", dir_.path("seg.ply"),
+                   "--json", dir_.path("seg.json"), "--points", "2000"},
+                  dir_.dir());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto seg = nlohmann::json::parse(test::slurp(dir_.path("seg.json")));
+  EXPECT_GT(seg["graspable_points"].get<int>(), 0);
+  EXPECT_LT(seg["graspable_points"].get<int>(), seg["interest_points"].get<int>());
+  const std::string ply = test::slurp(dir_.path("seg.ply"));
+  EXPECT_EQ(ply.rfind("ply\nformat ascii 1.0\n", 0), 0u);
+  EXPECT_NE(ply.find("property uchar red"), std::string::npos);
+
+  r = run_command({PREHEND_BIN, "evaluate-recognition", "--objects", dir_.dir().string(), "--families", "2",
+                   "--per-family", "4", "--train", "3", "--trials", "2", "--interest-points", "150", "--points",
+                   "1500", "--json", dir_.path("t1.json")},
+                  dir_.dir());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto t1 = nlohmann::json::parse(test::slurp(dir_.path("t1.json")));
+  EXPECT_EQ(t1["mknn"]["per_trial"].size(), 2u);
+  EXPECT_TRUE(t1["synthetic"].get<bool>());
+}
+
+TEST_F(RecognizeCli, MalformedInputsAreOneLineErrors) {
+  const std::string bad_json = dir_.path("bad.json");
+  std::ofstream(bad_json) << "{\"format\": \"prehend-model\", \"format_vers";
+  const std::string newer = dir_.path("newer.json");
+  std::ofstream(newer) << R"({"format": "prehend-model", "format_version": 99, "kind": "seed001-recognizer"})";
+  const std::string empty_dir = dir_.path("empty");
+  std::filesystem::create_directories(empty_dir);
+  const std::string broken_dir = dir_.path("broken");
+  std::filesystem::create_directories(broken_dir);
+  std::ofstream(std::filesystem::path(broken_dir) / "manifest.json") << "[1, 2";
+  const std::string short_labels = dir_.path("short");
+  std::filesystem::create_directories(short_labels);
+  {
+    auto entry = write_object(short_labels, "a", 1.0, true);
+    std::ofstream(std::filesystem::path(short_labels) / "a.labels") << "body\n";
+    std::ofstream(std::filesystem::path(short_labels) / "manifest.json") << nlohmann::json{{"objects", {entry}}}.dump();
+  }
+  const std::string stl = dir_.path("obj0.stl");
+  const std::vector<std::vector<std::string>> cases = {
+      {PREHEND_BIN, "train-recognizer", "--objects", empty_dir, "--out", dir_.path("x.json")},
+      {PREHEND_BIN, "train-recognizer", "--objects", broken_dir, "--out", dir_.path("x.json")},
+      {PREHEND_BIN, "train-recognizer", "--objects", short_labels, "--out", dir_.path("x.json")},
+      {PREHEND_BIN, "train-recognizer", "--objects", dir_.dir().string(), "--out", dir_.path("x.json"), "--k", "0"},
+      {PREHEND_BIN, "categorize", stl, "--recognizer", bad_json},
+      {PREHEND_BIN, "categorize", stl, "--recognizer", newer},
+      {PREHEND_BIN, "categorize", stl, "--recognizer", dir_.path("missing.json")},
+      {PREHEND_BIN, "segment", stl, "--recognizer", bad_json, "--out", dir_.path("s.ply")},
+      {PREHEND_BIN, "evaluate-recognition", "--objects", dir_.dir().string(), "--train", "9"},
+  };
+  for (const auto& argv : cases) {
+    const auto r = run_command(argv, dir_.dir());
+    EXPECT_EQ(r.exit_code, 2) << argv[1] << " " << argv[3] << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("prehend: ", 0), 0u) << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace prehend

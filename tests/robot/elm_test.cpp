@@ -1,0 +1,88 @@
+#include "prehend/robot/elm.h"
+
+#include "prehend/error.h"
+#include "prehend/geometry/random.h"
+#include "prehend/robot/barrett_hand.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace prehend::robot {
+namespace {
+
+// A smooth map R^3 -> R^2, learnt from 300 samples and checked on 100 others.
+TEST(Elm, LearnsASmoothFunction) {
+  geometry::Random rng(1);
+  auto f = [](const Eigen::RowVector3d& x) {
+    return Eigen::RowVector2d(std::sin(x(0)) + 0.5 * x(1) * x(1), x(0) * x(2) - x(1));
+  };
+  auto draw = [&](int n, Eigen::MatrixXd& x, Eigen::MatrixXd& y) {
+    x.resize(n, 3);
+    y.resize(n, 2);
+    for (int i = 0; i < n; ++i) {
+      x.row(i) << rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1);
+      y.row(i) = f(x.row(i));
+    }
+  };
+  Eigen::MatrixXd xt, yt, xs, ys;
+  draw(300, xt, yt);
+  draw(100, xs, ys);
+  const ElmRegressor m = ElmRegressor::fit(xt, yt, {.hidden_nodes = 60, .ridge = 1e-6, .seed = 3});
+  const double rms = std::sqrt((m.predict(xs) - ys).array().square().mean());
+  const double spread = std::sqrt((ys.rowwise() - ys.colwise().mean()).array().square().mean());
+  EXPECT_LT(rms, 0.05 * spread) << rms << " of " << spread;
+  // Same seed, same model; another seed, another hidden layer.
+  const ElmRegressor same = ElmRegressor::fit(xt, yt, {.hidden_nodes = 60, .ridge = 1e-6, .seed = 3});
+  EXPECT_EQ((same.predict(xs) - m.predict(xs)).norm(), 0);
+  const ElmRegressor other = ElmRegressor::fit(xt, yt, {.hidden_nodes = 60, .ridge = 1e-6, .seed = 4});
+  EXPECT_GT((other.predict(xs) - m.predict(xs)).norm(), 0);
+  // More hidden nodes than samples still solves thanks to the ridge term.
+  const ElmRegressor wide = ElmRegressor::fit(xt.topRows(20), yt.topRows(20), {.hidden_nodes = 200});
+  EXPECT_TRUE(wide.predict(xs).allFinite());
+}
+
+TEST(Elm, BadTrainingDataIsAnInputError) {
+  EXPECT_THROW(ElmRegressor::fit(Eigen::MatrixXd(0, 3), Eigen::MatrixXd(0, 2)), InputError);
+  EXPECT_THROW(ElmRegressor::fit(Eigen::MatrixXd::Zero(5, 3), Eigen::MatrixXd::Zero(4, 2)), InputError);
+  EXPECT_THROW(WristPositionElm::fit({}), InputError);
+}
+
+// Wrist samples from the hand's own kinematics (fingertips of random joint angles around a
+// fixed hand orientation family are the contacts): the wrist regressor recovers the wrist
+// to a fraction of the hand's size, better with more samples.
+TEST(Elm, WristPositionFromOrientationAndContacts) {
+  const BarrettHandModel hand;
+  geometry::Random rng(6);
+  auto draw = [&] {
+    HandPose pose;
+    const Eigen::Vector3d axis(rng.normal(), rng.normal(), rng.normal());
+    pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(rng.uniform(0, 0.6), axis.normalized()));
+    pose.wrist_position_m = Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
+    pose.joints.spread_rad = rng.uniform(0.3, 1.2);
+    for (double& q : pose.joints.proximal_rad) q = rng.uniform(0.8, 1.6);
+    WristSample s;
+    s.orientation = pose.orientation;
+    s.wrist_position_m = pose.wrist_position_m;
+    const auto tips = fingertips(hand, pose);
+    for (int k = 0; k < 3; ++k) s.contacts[k] = {tips[k], Vec3::UnitZ()};
+    return s;
+  };
+  std::vector<WristSample> train, test;
+  for (int i = 0; i < 400; ++i) train.push_back(draw());
+  for (int i = 0; i < 50; ++i) test.push_back(draw());
+  auto mean_error = [&](std::span<const WristSample> t, const WristElmOptions& o) {
+    const WristPositionElm m = WristPositionElm::fit(t, o);
+    double sum = 0;
+    for (const WristSample& s : test) sum += (m.predict(s.orientation, s.contacts) - s.wrist_position_m).norm();
+    return sum / test.size();
+  };
+  const WristElmOptions o{.elm = {.hidden_nodes = 60, .ridge = 1e-4}};
+  const double e60 = mean_error(std::span(train).first(60), o);
+  const double e400 = mean_error(train, o);
+  EXPECT_LT(e400, 0.02) << e400;  // the wrist moves over 0.2 m and more; measured 0.0115 m
+  EXPECT_LT(e400, e60);
+}
+
+}  // namespace
+}  // namespace prehend::robot

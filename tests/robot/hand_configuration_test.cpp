@@ -1,0 +1,125 @@
+#include "prehend/robot/hand_configuration.h"
+
+#include "prehend/error.h"
+#include "prehend/geometry/primitives.h"
+#include "prehend/geometry/random.h"
+#include "prehend/geometry/sampling.h"
+#include "robot_test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace prehend::robot {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+using Vec10 = Eigen::Matrix<double, 10, 1>;
+
+std::vector<Vec3> cylinder_cloud(double radius_m, double height_m, int n) {
+  geometry::Random rng(2);
+  return geometry::sample_surface(geometry::make_cylinder(radius_m, height_m, 96), n, {}, rng).points;
+}
+
+// The analytic gradient (fingertip term and the link penetration penalty, through the rotation
+// vector's left Jacobian) against central differences, at random parameters with cloud points
+// placed inside the links so that the penalty is active.
+TEST(HandConfiguration, GradientMatchesFiniteDifferences) {
+  HandConfigurationOptions o;
+  o.collision_weight = 3.0;
+  geometry::Random rng(8);
+  int active = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Vec10 x;
+    x << rng.normal() * 0.1, rng.normal() * 0.1, rng.normal() * 0.1, rng.normal() * 0.8,
+        rng.normal() * 0.8, rng.normal() * 0.8, rng.uniform(0.1, 3.0), rng.uniform(0.1, 2.3),
+        rng.uniform(0.1, 2.3), rng.uniform(0.1, 2.3);
+    const Eigen::Quaterniond base =
+        Eigen::Quaterniond(rng.normal(), rng.normal(), rng.normal(), rng.normal()).normalized();
+    Triplet contacts;
+    for (Contact& c : contacts) c = {Vec3(rng.normal(), rng.normal(), rng.normal()) * 0.1, Vec3::UnitZ()};
+    // Points 4 mm off the middle of every link (inside its 9 mm radius).
+    const HandGeometry g = forward_kinematics(o.hand, pose_from_parameters(x, base));
+    std::vector<Vec3> pts;
+    for (const Capsule& c : link_capsules(o.hand, g)) {
+      const Vec3 axis = (c.b_m - c.a_m).normalized();
+      pts.push_back(0.5 * (c.a_m + c.b_m) + 0.004 * axis.unitOrthogonal());
+    }
+    const std::array<int, 3> assign{2, 0, 1};
+    const HandObjective o0 = hand_objective(x, base, contacts, assign, pts, o);
+    HandConfigurationOptions tips_only = o;
+    tips_only.collision_weight = 0;
+    active += o0.value > hand_objective(x, base, contacts, assign, pts, tips_only).value + 1e-9;
+    for (int i = 0; i < 10; ++i) {
+      const double h = 1e-6;
+      Vec10 xp = x, xm = x;
+      xp(i) += h;
+      xm(i) -= h;
+      const double fd = (hand_objective(xp, base, contacts, assign, pts, o).value -
+                         hand_objective(xm, base, contacts, assign, pts, o).value) /
+                        (2 * h);
+      ASSERT_NEAR(o0.gradient(i), fd, 1e-6 * std::max(1.0, std::abs(fd))) << trial << " " << i;
+    }
+  }
+  EXPECT_GE(active, 15);
+}
+
+TEST(HandConfiguration, CloudEllipsoid) {
+  // Six points (+-a, 0, 0), (0, +-b, 0), (0, 0, +-c): mean 0, covariance diag(a^2, b^2, c^2) / 3,
+  // so (x, y, z) has Mahalanobis^2 = 3 (x^2 / a^2 + y^2 / b^2 + z^2 / c^2).
+  const double a = 0.2, b = 0.1, c = 0.05;
+  const std::vector<Vec3> pts = {{a, 0, 0}, {-a, 0, 0}, {0, b, 0}, {0, -b, 0}, {0, 0, c}, {0, 0, -c}};
+  const CloudEllipsoid e = cloud_ellipsoid(pts);
+  EXPECT_LT(e.mean_m.norm(), 1e-15);
+  EXPECT_NEAR(e.mahalanobis2(Vec3(0.1, 0, 0)), 3 * 0.25, 1e-6);
+  EXPECT_NEAR(e.mahalanobis2(Vec3(0, 0.1, 0.05)), 3 * 2.0, 1e-6);
+  EXPECT_THROW(cloud_ellipsoid({}), InputError);
+}
+
+// Three contacts 120 degrees apart near the top of a standing cylinder (r = 3 cm, h = 15 cm):
+// the hand reaches them from several starts.
+TEST(HandConfiguration, GraspsACylinder) {
+  const std::vector<Vec3> cloud = cylinder_cloud(0.03, 0.15, 2000);
+  Triplet contacts;
+  for (int k = 0; k < 3; ++k) contacts[k] = test::on_cylinder(0.03, 2 * kPi * k / 3 + 0.3, 0.045);
+  const HandConfigurationOptions o;
+  const HandConfiguration r = configure_hand(contacts, cloud, o);
+  EXPECT_TRUE(r.success) << r.tip_errors_m[0] << " " << r.tip_errors_m[1] << " " << r.tip_errors_m[2]
+                         << " pen " << r.collisions.penetrating_points << " m2 " << r.wrist_mahalanobis2;
+  for (double e : r.tip_errors_m) EXPECT_LE(e, o.tip_tolerance_m);
+  EXPECT_GT(r.wrist_mahalanobis2, 1);
+  EXPECT_GE(r.pose.joints.spread_rad, 0);
+  EXPECT_LE(r.pose.joints.spread_rad, o.hand.spread_max_rad);
+  for (double q : r.pose.joints.proximal_rad) {
+    EXPECT_GE(q, 0);
+    EXPECT_LE(q, o.hand.proximal_max_rad);
+  }
+  EXPECT_EQ(r.starts, 12);
+  // The reported pose really puts the fingertips there.
+  const auto tips = fingertips(o.hand, r.pose);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR((tips[k] - contacts[r.contact_of_finger[k]].position_m).norm(), r.tip_errors_m[k], 1e-12);
+
+  // The joints alone, from the found wrist, reach them again.
+  const HandConfiguration f =
+      configure_fingers(r.pose.wrist_position_m, r.pose.orientation, contacts, r.contact_of_finger, cloud, o);
+  EXPECT_TRUE(f.success);
+  // From a wrist 6 cm further away along the approach the fingers cannot reach.
+  const Vec3 away = r.pose.wrist_position_m - 0.06 * (r.pose.orientation * Vec3::UnitZ());
+  const HandConfiguration g =
+      configure_fingers(away, r.pose.orientation, contacts, r.contact_of_finger, cloud, o);
+  EXPECT_FALSE(g.success);
+}
+
+TEST(HandConfiguration, TooWideATripletFails) {
+  const std::vector<Vec3> cloud = cylinder_cloud(0.3, 0.15, 1000);
+  Triplet contacts;
+  for (int k = 0; k < 3; ++k) contacts[k] = test::on_cylinder(0.3, 2 * kPi * k / 3, 0.0);
+  const HandConfiguration r = configure_hand(contacts, cloud);
+  EXPECT_FALSE(r.success);
+  EXPECT_GT(r.objective_m, 0.1);
+}
+
+}  // namespace
+}  // namespace prehend::robot

@@ -1,0 +1,245 @@
+// The pipeline (DPSO triplet + epsilon + Eq. 7) in-process, and `prehend plan-hand` end to end
+// with real files, including malformed ones.
+#include "prehend/robot/plan_hand.h"
+
+#include "prehend/error.h"
+#include "prehend/geometry/primitives.h"
+#include "prehend/geometry/random.h"
+#include "prehend/geometry/sampling.h"
+#include "prehend/io/write_mesh.h"
+#include "support/test_support.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+namespace prehend::robot {
+namespace {
+
+using prehend::test::run_command;
+using prehend::test::slurp;
+using prehend::test::TempDir;
+
+// A standing cylinder (r = 3 cm, h = 15 cm): the whole surface is graspable.
+struct Cylinder {
+  std::vector<Contact> graspable;
+  std::vector<Vec3> cloud;
+};
+Cylinder cylinder(std::uint64_t seed) {
+  geometry::Random rng(seed);
+  const auto s = geometry::sample_surface(geometry::make_cylinder(0.03, 0.15, 96), 1500, {}, rng);
+  Cylinder c;
+  c.cloud = s.points;
+  for (std::size_t i = 0; i < s.size(); ++i) c.graspable.push_back({s.points[i], s.normals[i]});
+  return c;
+}
+
+TEST(PlanHand, CylinderIsGraspedAndEpsilonPositive) {
+  const Cylinder c = cylinder(1);
+  const HandPlan p = plan_hand(c.graspable, c.cloud);
+  EXPECT_TRUE(p.success);
+  EXPECT_TRUE(p.search.found());
+  EXPECT_TRUE(planar_force_closure(p.contacts).force_closure);
+  EXPECT_TRUE(p.quality.force_closure);
+  EXPECT_GT(p.quality.epsilon, 0);
+  for (double e : p.hand.tip_errors_m) EXPECT_LE(e, 0.004);
+  EXPECT_EQ(p.hand.collisions.penetrating_points, 0);
+  // Without friction nothing is in force closure: no plan succeeds.
+  PlanHandOptions frictionless;
+  frictionless.friction.mu = 0;
+  frictionless.attempts = 1;
+  const HandPlan q = plan_hand(c.graspable, c.cloud, frictionless);
+  EXPECT_FALSE(q.search.found());
+  EXPECT_FALSE(q.success);
+}
+
+TEST(PlanHand, AreaRangeComesFromTheHand) {
+  const PlanHandOptions o = resolved({});
+  const AreaRange a = fingertip_area_range(o.hand.hand);
+  EXPECT_EQ(o.search.cost.min_area_m2, a.min_m2);
+  EXPECT_EQ(o.search.cost.max_area_m2, a.max_m2);
+  EXPECT_EQ(o.search.friction.mu, o.friction.mu);
+}
+
+TEST(PlanHand, CollectsSuccessfulConfigurations) {
+  std::vector<GraspablePart> parts(2);
+  for (int i = 0; i < 2; ++i) {
+    const Cylinder c = cylinder(10 + i);
+    parts[i] = {"cylinder" + std::to_string(i), c.graspable, c.cloud};
+  }
+  PlanHandOptions o;
+  const auto one = collect_configurations(parts, 3, o, 1);
+  const auto two = collect_configurations(parts, 3, o, 2);
+  ASSERT_EQ(one.size(), two.size());
+  EXPECT_GE(one.size(), 3u);
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].part, two[i].part);
+    EXPECT_EQ(one[i].sample.wrist_position_m, two[i].sample.wrist_position_m);
+    EXPECT_TRUE(one[i].hand.success);
+    // Contacts are stored in finger order: finger k's tip is at contact k.
+    const auto tips = fingertips(o.hand.hand, one[i].hand.pose);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LE((tips[k] - one[i].sample.contacts[k].position_m).norm(), o.hand.tip_tolerance_m);
+  }
+}
+
+TEST(PlanHand, TooFewPointsIsAnInputError) {
+  const Cylinder c = cylinder(1);
+  EXPECT_THROW((void)plan_hand(std::span(c.graspable).first(2), c.cloud), InputError);
+  EXPECT_THROW((void)plan_hand(c.graspable, {}), InputError);
+}
+
+// ---- the command line ---------------------------------------------------------------------
+
+class PlanHandCli : public ::testing::Test {
+ protected:
+  TempDir dir{"prehend_plan_hand_"};
+  std::string stl() {
+    const std::string p = dir.path("cylinder.stl");
+    if (!std::filesystem::exists(p)) io::write_stl_binary(geometry::make_cylinder(0.03, 0.15, 96), p);
+    return p;
+  }
+  prehend::test::CommandResult run(std::vector<std::string> args) {
+    args.insert(args.begin(), PREHEND_BIN);
+    return run_command(args, dir.dir());
+  }
+  void expect_input_error(std::vector<std::string> args, const std::string& mentions) {
+    const auto r = run(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(mentions), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+};
+
+TEST_F(PlanHandCli, WritesAPlanAndRepeatsIt) {
+  const std::string out = dir.path("plan.json"), again = dir.path("again.json");
+  auto r = run({"plan-hand", stl(), "--seed", "3", "--json", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("success     yes"), std::string::npos) << r.out;
+  const auto d = nlohmann::json::parse(slurp(out));
+  EXPECT_TRUE(d["success"].get<bool>());
+  ASSERT_EQ(d["contacts"].size(), 3u);
+  const auto& h = d["hand"];
+  const auto& q = h["orientation_wxyz"];
+  EXPECT_NEAR(std::hypot(q[0].get<double>(), q[1].get<double>(), q[2].get<double>()) *
+                      std::hypot(q[0].get<double>(), q[1].get<double>(), q[2].get<double>()) +
+                  q[3].get<double>() * q[3].get<double>(),
+              1, 1e-9);
+  EXPECT_GE(h["spread_rad"].get<double>(), 0);
+  for (const auto& x : h["proximal_rad"]) EXPECT_LE(x.get<double>(), 140 * std::numbers::pi / 180 + 1e-12);
+  // Each contact's reported fingertip error is the distance from its finger's tip in the chain.
+  for (const auto& c : d["contacts"]) {
+    const int finger = c["finger"].get<std::string>()[1] - '1';
+    const auto& tip = h["finger_chains"][finger][4];
+    double e2 = 0;
+    for (int i = 0; i < 3; ++i) e2 += std::pow(tip[i].get<double>() - c["position"][i].get<double>(), 2);
+    EXPECT_NEAR(std::sqrt(e2), c["fingertip_error_m"].get<double>(), 1e-9);
+    EXPECT_LE(c["fingertip_error_m"].get<double>(), 0.004);
+  }
+  EXPECT_TRUE(d["quality"]["force_closure"].get<bool>());
+  EXPECT_GT(d["quality"]["epsilon"].get<double>(), 0);
+  r = run({"plan-hand", stl(), "--seed", "3", "--json", again});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto a = nlohmann::json::parse(slurp(again));
+  auto b = d;
+  a.erase("seconds");
+  b.erase("seconds");
+  EXPECT_EQ(a, b);
+}
+
+TEST_F(PlanHandCli, FrictionlessFindsNoClosure) {
+  const auto r = run({"plan-hand", stl(), "--friction", "0", "--json", "-"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto d = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(d["success"].get<bool>());
+  EXPECT_FALSE(d["triplet"]["force_closure"].get<bool>());
+}
+
+TEST_F(PlanHandCli, PointCloudWithNormals) {
+  // An ASCII PLY cloud with normals: 1500 samples of the cylinder.
+  const Cylinder c = cylinder(4);
+  const std::string p = dir.path("cloud.ply");
+  std::ofstream f(p);
+  f << "ply\nformat ascii 1.0\nelement vertex " << c.graspable.size()
+    << "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\n"
+       "property float nz\nend_header\n";
+  for (const Contact& x : c.graspable)
+    f << x.position_m.x() << " " << x.position_m.y() << " " << x.position_m.z() << " "
+      << x.normal_out.x() << " " << x.normal_out.y() << " " << x.normal_out.z() << "\n";
+  f.close();
+  const auto r = run({"plan-hand", p, "--json", "-"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto d = nlohmann::json::parse(r.out);
+  EXPECT_EQ(d["kind"], "point_cloud");
+  EXPECT_TRUE(d["success"].get<bool>());
+}
+
+TEST_F(PlanHandCli, MalformedInputsAreOneLineInputErrors) {
+  expect_input_error({"plan-hand", dir.path("missing.stl")}, "missing.stl");
+  const std::string junk = dir.path("junk.stl");
+  std::ofstream(junk) << "solid x\n facet normal 0 0 1\n  outer loop\n vertex 1 2\n";
+  expect_input_error({"plan-hand", junk}, "junk.stl");
+  expect_input_error({"plan-hand", stl(), "--friction", "-1"}, "--friction");
+  expect_input_error({"plan-hand", stl(), "--friction", "lots"}, "friction");
+  expect_input_error({"plan-hand", stl(), "--tip-tolerance", "0"}, "--tip-tolerance");
+  // A cloud without normals.
+  const std::string xyz = dir.path("bare.xyz");
+  std::ofstream(xyz) << "0 0 0\n0.01 0 0\n0 0.01 0\n0 0 0.01\n";
+  expect_input_error({"plan-hand", xyz}, "normals");
+  // Labels: wrong count and a bad word.
+  const std::string few = dir.path("few.labels"), bad = dir.path("bad.labels");
+  std::ofstream(few) << "handle\nbody\n";
+  expect_input_error({"plan-hand", stl(), "--labels", few}, "labels for");
+  {
+    std::ofstream b(bad);
+    b << "handle\n";
+    for (int i = 0; i < 96 * 4 - 2; ++i) b << "body\n";
+    b << "grip\n";
+  }
+  expect_input_error({"plan-hand", stl(), "--labels", bad}, "'grip'");
+}
+
+TEST_F(PlanHandCli, LabelsRestrictTheContacts) {
+  // Only the top cap (+z) counted as handle: every contact lies on z = 0.075 ... which cannot be
+  // in force closure (one face), so the plan fails; all-handle labels succeed.
+  const geometry::TriangleMesh mesh = geometry::make_cylinder(0.03, 0.15, 96);
+  const std::string top = dir.path("top.labels"), all = dir.path("all.labels");
+  std::ofstream t(top), a(all);
+  for (std::size_t i = 0; i < mesh.num_triangles(); ++i) {
+    const Vec3 n = geometry::triangle_normal(mesh, i);
+    t << (n.z() > 0.9 ? "handle\n" : "body\n");
+    a << "handle\n";
+  }
+  t.close();
+  a.close();
+  auto r = run({"plan-hand", stl(), "--labels", top, "--json", "-"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto d = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(d["success"].get<bool>());
+  for (const auto& c : d["contacts"]) EXPECT_NEAR(c["position"][2].get<double>(), 0.075, 1e-6);  // STL stores single precision
+  r = run({"plan-hand", stl(), "--labels", all, "--json", "-"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["success"].get<bool>());
+}
+
+TEST_F(PlanHandCli, HtmlReportEmbedsThePlan) {
+  if (!std::filesystem::exists(std::string(PREHEND_SOURCE_DIR) + "/web/dist/views/plan_hand.js") &&
+      std::getenv("PREHEND_WEB_DIR") == nullptr) {
+    GTEST_FAIL() << "the plan_hand view is not built: run make web";
+  }
+  const std::string html = dir.path("plan.html");
+  const auto r = run({"plan-hand", stl(), "--html", html});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string page = slurp(html);
+  EXPECT_NE(page.find("prehend-data"), std::string::npos);
+  EXPECT_NE(page.find("finger_chains"), std::string::npos);
+  EXPECT_NE(page.find("CapsuleGeometry"), std::string::npos);  // the bundled three.js view
+}
+
+}  // namespace
+}  // namespace prehend::robot

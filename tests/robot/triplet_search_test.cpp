@@ -1,0 +1,117 @@
+#include "prehend/robot/triplet_search.h"
+
+#include "prehend/error.h"
+#include "robot_test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace prehend::robot {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A small graspable set: points on a cylinder (r = 3 cm) and its top cap, from a fixed seed.
+std::vector<Contact> cylinder_points(int n, std::uint64_t seed) {
+  geometry::Random rng(seed);
+  const test::SolidSampler s{test::Solid::kCylinder};
+  std::vector<Contact> c;
+  for (int i = 0; i < n; ++i) c.push_back(s.draw(rng));
+  return c;
+}
+
+TEST(TripletSearch, ExhaustiveFindsTheOptimumAndAgreesAcrossThreads) {
+  const auto pts = cylinder_points(40, 11);
+  TripletSearchOptions o;
+  const TripletSearchResult one = exhaustive_triplet_search(pts, o);
+  o.threads = 2;
+  const TripletSearchResult two = exhaustive_triplet_search(pts, o);
+  EXPECT_EQ(one.best, two.best);
+  EXPECT_EQ(one.evaluations, 40L * 39 * 38 / 6);
+  EXPECT_TRUE(one.found());
+  // No triplet beats it.
+  geometry::Random rng(1);
+  for (int t = 0; t < 2000; ++t) {
+    TripletIndex idx{static_cast<std::uint32_t>(rng.index(40)), static_cast<std::uint32_t>(rng.index(40)),
+                     static_cast<std::uint32_t>(rng.index(40))};
+    if (idx[0] == idx[1] || idx[1] == idx[2] || idx[0] == idx[2]) continue;
+    ASSERT_GE(triplet_cost_at(pts, idx, o).total, one.cost.total);
+  }
+}
+
+TEST(TripletSearch, DpsoReachesTheExhaustiveOptimumOnSmallSets) {
+  int reached = 0, runs = 0;
+  for (std::uint64_t set = 0; set < 6; ++set) {
+    const auto pts = cylinder_points(30, 100 + set);
+    TripletSearchOptions o;
+    o.cost.shape_weight = 0.8;
+    const double optimum = exhaustive_triplet_search(pts, o).cost.total;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      o.seed = seed;
+      const TripletSearchResult r = dpso_triplet_search(pts, o);
+      ++runs;
+      reached += r.cost.total <= optimum + 1e-12;
+      EXPECT_GE(r.cost.total, optimum - 1e-12);
+      // The recorded convergence never goes up and ends at the result.
+      for (std::size_t i = 1; i < r.best_cost_per_iteration.size(); ++i)
+        ASSERT_LE(r.best_cost_per_iteration[i], r.best_cost_per_iteration[i - 1]);
+      EXPECT_EQ(r.best_cost_per_iteration.back(), r.cost.total);
+      EXPECT_EQ(static_cast<long>(r.evaluations), o.particles * (1L + r.iterations));
+      EXPECT_LE(r.converged_iteration, r.iterations);
+    }
+  }
+  EXPECT_GE(reached, runs * 8 / 10) << reached << " of " << runs;
+}
+
+TEST(TripletSearch, SameSeedSameResultOtherSeedOtherPath) {
+  const auto pts = cylinder_points(300, 5);
+  TripletSearchOptions o;
+  o.seed = 42;
+  const TripletSearchResult a = dpso_triplet_search(pts, o);
+  const TripletSearchResult b = dpso_triplet_search(pts, o);
+  EXPECT_EQ(a.best, b.best);
+  EXPECT_EQ(a.best_cost_per_iteration, b.best_cost_per_iteration);
+  o.seed = 43;
+  const TripletSearchResult c = dpso_triplet_search(pts, o);
+  EXPECT_TRUE(c.best != a.best || c.best_cost_per_iteration != a.best_cost_per_iteration);
+}
+
+TEST(TripletSearch, AreaBoundsAndFrictionDecide) {
+  // A ring of 12 points around the cylinder: with mu = 0 nothing closes, so the best cost is D.
+  std::vector<Contact> ring;
+  for (int i = 0; i < 12; ++i) ring.push_back(test::on_cylinder(0.03, 2 * kPi * i / 12, 0));
+  TripletSearchOptions o;
+  o.friction.mu = 0;
+  EXPECT_FALSE(exhaustive_triplet_search(ring, o).found());
+  EXPECT_EQ(exhaustive_triplet_search(ring, o).cost.closure, o.cost.closure_penalty);
+  // With mu = 0.6 the equilateral triplets close; an area window that excludes every triangle
+  // of the ring leaves only the penalty B.
+  o.friction.mu = 0.6;
+  const TripletSearchResult r = exhaustive_triplet_search(ring, o);
+  EXPECT_TRUE(r.found());
+  o.cost.min_area_m2 = 1.0;
+  EXPECT_EQ(exhaustive_triplet_search(ring, o).cost.area, o.cost.area_penalty);
+}
+
+TEST(TripletSearch, RandomSearchLinesUpWithIterations) {
+  const auto pts = cylinder_points(200, 9);
+  TripletSearchOptions o;
+  const TripletSearchResult r = random_triplet_search(pts, 20 * 31, o);
+  EXPECT_EQ(r.evaluations, 620);
+  EXPECT_EQ(r.best_cost_per_iteration.size(), 31u);
+  for (std::size_t i = 1; i < r.best_cost_per_iteration.size(); ++i)
+    ASSERT_LE(r.best_cost_per_iteration[i], r.best_cost_per_iteration[i - 1]);
+}
+
+TEST(TripletSearch, TooFewPointsIsAnInputError) {
+  const auto pts = cylinder_points(2, 1);
+  EXPECT_THROW((void)dpso_triplet_search(pts), InputError);
+  EXPECT_THROW((void)random_triplet_search(pts, 10), InputError);
+  EXPECT_THROW((void)exhaustive_triplet_search(pts), InputError);
+}
+
+}  // namespace
+}  // namespace prehend::robot

@@ -1,0 +1,227 @@
+// twohand::predict on plain solids with a real classifier (J48 trained on a written rule, see
+// twohand_test_util.h): exhaustive scoring against brute force, the reach bound, suppression,
+// surface points and normals, determinism, frames and units.
+#include "prehend/twohand/predict.h"
+
+#include "prehend/error.h"
+#include "prehend/geometry/frame.h"
+#include "prehend/geometry/primitives.h"
+#include "twohand/twohand_test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+namespace prehend::twohand {
+namespace {
+
+using geometry::Vec3;
+using test::rule_classifier;
+
+PredictOptions small(std::size_t samples = 300) {
+  PredictOptions o;
+  o.samples = samples;
+  o.threads = 2;
+  return o;
+}
+
+void expect_same(const TwoHandResult& a, const TwoHandResult& b) {
+  ASSERT_EQ(a.grasps.size(), b.grasps.size());
+  for (std::size_t k = 0; k < a.grasps.size(); ++k) {
+    EXPECT_EQ(a.grasps[k].right.sample, b.grasps[k].right.sample) << k;
+    EXPECT_EQ(a.grasps[k].left.sample, b.grasps[k].left.sample) << k;
+    EXPECT_EQ(a.grasps[k].probability, b.grasps[k].probability) << k;
+    EXPECT_EQ(a.grasps[k].right.position, b.grasps[k].right.position) << k;
+  }
+  EXPECT_EQ(a.counts.pairs_scored, b.counts.pairs_scored);
+}
+
+TEST(TwoHandPredict, ReturnsTopKDistinctGraspsOnTheSurfaceWithFaceNormals) {
+  const geometry::TriangleMesh box = geometry::make_subdivided_box(Vec3(0.5, 0.3, 0.35), 4);
+  const TwoHandResult r = predict(box, true, rule_classifier(), small());
+  ASSERT_EQ(r.grasps.size(), 5u);
+  const double size = geometry::bounding_box(box.vertices).diagonal();
+  EXPECT_NEAR(r.size, size, 1e-12);
+  for (const Grasp& g : r.grasps) {
+    for (const Palm* palm : {&g.right, &g.left}) {
+      ASSERT_GE(palm->face, 0);
+      EXPECT_LT(test::distance_to_triangle(box, palm->face, palm->position), 1e-6 * size);
+      EXPECT_LT((palm->normal - geometry::triangle_normal(box, palm->face)).norm(), 1e-12);
+    }
+    EXPECT_EQ(g.features, features::pair_features({g.right.position, g.right.normal},
+                                                  {g.left.position, g.left.normal},
+                                                  r.centre_of_mass));
+  }
+  for (std::size_t a = 0; a < r.grasps.size(); ++a) {
+    if (a > 0) EXPECT_LE(r.grasps[a].probability, r.grasps[a - 1].probability);
+    EXPECT_EQ(r.grasps[a].rank, static_cast<int>(a) + 1);
+    for (std::size_t b = 0; b < a; ++b) {
+      const bool same =
+          (r.grasps[a].right.position - r.grasps[b].right.position).norm() < r.nms_radius &&
+          (r.grasps[a].left.position - r.grasps[b].left.position).norm() < r.nms_radius;
+      EXPECT_FALSE(same) << "grasps " << a + 1 << " and " << b + 1 << " are one grasp";
+    }
+  }
+  EXPECT_TRUE(r.closed);
+  EXPECT_LT(r.centre_of_mass.norm(), 1e-9);
+  EXPECT_EQ(r.fit, Fit::Ok);
+}
+
+TEST(TwoHandPredict, ScoresEveryPairWithinReachAndFindsTheBruteForceBest) {
+  const geometry::TriangleMesh box = geometry::make_box(Vec3(0.6, 0.25, 0.3));
+  PredictOptions o = small(120);
+  o.max_spread_m = 0.45;  // some pairs are beyond it
+  o.nms_radius_rel = 0.0;
+  const TwoHandResult r = predict(box, true, rule_classifier(), o);
+  // Brute force on the same samples.
+  geometry::Random rng(o.seed);
+  geometry::SampleOptions so;
+  so.blue_noise = true;
+  const geometry::SurfaceSamples s = geometry::sample_surface(box, o.samples, so, rng);
+  learn::Matrix X(0, 6);
+  std::vector<std::pair<std::size_t, std::size_t>> ids;
+  std::size_t beyond = 0;
+  std::vector<std::array<double, 6>> rows;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (std::size_t j = 0; j < s.size(); ++j) {
+      if (i == j) continue;
+      if ((s.points[i] - s.points[j]).norm() > o.max_spread_m) {
+        ++beyond;
+        continue;
+      }
+      rows.push_back(*features::try_pair_features({s.points[i], s.normals[i]},
+                                                  {s.points[j], s.normals[j]}, Vec3::Zero()));
+      ids.emplace_back(i, j);
+    }
+  X.resize(static_cast<Eigen::Index>(rows.size()), 6);
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    for (int c = 0; c < 6; ++c) X(static_cast<Eigen::Index>(k), c) = rows[k][c];
+  const std::vector<double> p = rule_classifier().predict_proba(X, 1);
+  EXPECT_EQ(r.counts.pairs_total, 120u * 119u);
+  EXPECT_EQ(r.counts.pairs_beyond_reach, beyond);
+  EXPECT_GT(beyond, 0u);
+  EXPECT_EQ(r.counts.pairs_degenerate, 0u);
+  EXPECT_EQ(r.counts.pairs_scored, rows.size());
+  // With no suppression the top K are the K best pairs, ties by (i, j).
+  std::vector<std::size_t> order(p.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] > p[b]; });
+  ASSERT_EQ(r.grasps.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(r.grasps[k].probability, p[order[k]]) << k;
+    EXPECT_EQ(r.grasps[k].right.sample, ids[order[k]].first) << k;
+    EXPECT_EQ(r.grasps[k].left.sample, ids[order[k]].second) << k;
+    EXPECT_LE((r.grasps[k].right.position - r.grasps[k].left.position).norm(), o.max_spread_m);
+  }
+}
+
+TEST(TwoHandPredict, SameSeedSameGraspsWhateverTheThreadsOrChunks) {
+  const geometry::TriangleMesh box = geometry::make_subdivided_box(Vec3(0.45, 0.3, 0.3), 3);
+  PredictOptions o = small(250);
+  const TwoHandResult a = predict(box, true, rule_classifier(), o);
+  const TwoHandResult b = predict(box, true, rule_classifier(), o);
+  expect_same(a, b);
+  o.threads = 1;
+  o.chunk_pairs = 5000;  // many small chunks
+  expect_same(a, predict(box, true, rule_classifier(), o));
+  o.seed = 2;
+  const TwoHandResult c = predict(box, true, rule_classifier(), o);
+  ASSERT_FALSE(c.grasps.empty());
+  EXPECT_NE(a.grasps[0].right.position, c.grasps[0].right.position);
+}
+
+TEST(TwoHandPredict, RuleClassifierSqueezesTheSideFacesLevelWithTheCentre) {
+  // Sanity of the test fixture itself: a J48 learnt from the rule gives rule-like grasps.
+  const geometry::TriangleMesh box = geometry::make_subdivided_box(Vec3(0.5, 0.3, 0.3), 4);
+  const TwoHandResult r = predict(box, true, rule_classifier(), small(400));
+  ASSERT_FALSE(r.grasps.empty());
+  const Grasp& g = r.grasps[0];
+  EXPECT_GT(g.probability, 0.9);
+  EXPECT_LT(std::abs(g.right.position.y() - g.left.position.y()), 0.25 * 0.5);
+  EXPECT_GT(g.right.normal.dot(g.right.position - g.left.position), 0.0);
+}
+
+TEST(TwoHandPredict, BackToTheInputFrameAndUnitInOnePlace) {
+  // A box z-up in millimetres, turned into the canonical frame and back.
+  const geometry::TriangleMesh box_m = geometry::make_box(Vec3(0.5, 0.3, 0.25), Vec3(0.1, 0.2, 0.3));
+  const geometry::Frame frame = geometry::make_frame(Vec3::UnitZ(), -Vec3::UnitY());
+  const geometry::CanonicalTransform T =
+      geometry::canonical_transform(frame, geometry::bounding_box(box_m.vertices));
+  const geometry::TriangleMesh canonical = geometry::transformed(box_m, T);
+  const TwoHandResult c = predict(canonical, true, rule_classifier(), small(200));
+  const TwoHandResult in = to_input_frame(c, T, 1e-3);
+  ASSERT_EQ(in.grasps.size(), c.grasps.size());
+  const double size_mm = geometry::bounding_box(box_m.vertices).diagonal() * 1e3;
+  EXPECT_NEAR(in.size, size_mm, 1e-9 * size_mm);
+  EXPECT_NEAR(in.max_spread, c.max_spread * 1e3, 1e-9);
+  EXPECT_LT((in.centre_of_mass - Vec3(100, 200, 300)).norm(), 1e-6);
+  for (std::size_t k = 0; k < c.grasps.size(); ++k) {
+    const Palm& p = in.grasps[k].right;
+    const Vec3 expect_mm = T.point_to_input(c.grasps[k].right.position) * 1e3;
+    EXPECT_LT((p.position - expect_mm).norm(), 1e-9 * size_mm);
+    // On the input mesh's face (same index), with its normal.
+    geometry::TriangleMesh box_mm = box_m;
+    for (Vec3& v : box_mm.vertices) v *= 1e3;
+    EXPECT_LT(test::distance_to_triangle(box_mm, p.face, p.position), 1e-6 * size_mm);
+    EXPECT_LT((p.normal - geometry::triangle_normal(box_m, p.face)).norm(), 1e-9);
+    EXPECT_EQ(in.grasps[k].features, c.grasps[k].features);
+  }
+}
+
+TEST(TwoHandPredict, SaysWhenTheObjectIsTooSmallOrTooLargeForTwoHands) {
+  const TwoHandResult tiny =
+      predict(geometry::make_box(Vec3(0.04, 0.03, 0.02)), true, rule_classifier(), small(100));
+  EXPECT_EQ(tiny.fit, Fit::TooSmall);
+  ASSERT_FALSE(tiny.warnings.empty());
+  EXPECT_NE(tiny.warnings.back().find("too small"), std::string::npos);
+
+  const TwoHandResult huge =
+      predict(geometry::make_box(Vec3(4, 3, 2.5)), true, rule_classifier(), small(100));
+  EXPECT_EQ(huge.fit, Fit::TooLarge);
+  EXPECT_NE(huge.warnings.back().find("too large"), std::string::npos);
+  EXPECT_GT(huge.counts.pairs_beyond_reach, 0u);
+  for (const Grasp& g : huge.grasps)
+    EXPECT_LE((g.right.position - g.left.position).norm(), max_grip_span_m());
+
+  const TwoHandResult fine =
+      predict(geometry::make_box(Vec3(0.4, 0.3, 0.3)), true, rule_classifier(), small(100));
+  EXPECT_EQ(fine.fit, Fit::Ok);
+}
+
+TEST(TwoHandPredict, OpenMeshWorksWithAWarning) {
+  geometry::TriangleMesh open = geometry::make_box(Vec3(0.4, 0.3, 0.3));
+  open.triangles.pop_back();
+  open.triangles.pop_back();  // one face missing
+  const TwoHandResult r = predict(open, false, rule_classifier(), small(150));
+  EXPECT_FALSE(r.closed);
+  EXPECT_FALSE(r.grasps.empty());
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_NE(r.warnings.front().find("open"), std::string::npos);
+}
+
+TEST(TwoHandPredict, MaxGripSpanIsTheLargestPersonsShoulderSpanPlusTwoReaches) {
+  // P99 man of ERGONOMICS.md: about 0.41 m between the shoulder joints, 0.77 m reach each.
+  EXPECT_GT(max_grip_span_m(), 1.8);
+  EXPECT_LT(max_grip_span_m(), 2.1);
+}
+
+TEST(TwoHandPredict, RejectsBadOptions) {
+  const geometry::TriangleMesh box = geometry::make_box(Vec3(0.4, 0.3, 0.3));
+  PredictOptions o = small(100);
+  o.samples = 1;
+  EXPECT_THROW(predict(box, true, rule_classifier(), o), InputError);
+  o = small(100);
+  o.top_k = 0;
+  EXPECT_THROW(predict(box, true, rule_classifier(), o), InputError);
+  o = small(100);
+  o.nms_radius_rel = -0.1;
+  EXPECT_THROW(predict(box, true, rule_classifier(), o), InputError);
+  o = small(100);
+  o.max_spread_m = std::nan("");
+  EXPECT_THROW(predict(box, true, rule_classifier(), o), InputError);
+  EXPECT_THROW(predict(geometry::TriangleMesh{}, true, rule_classifier(), small(100)), InputError);
+}
+
+}  // namespace
+}  // namespace prehend::twohand
