@@ -137,6 +137,7 @@ std::vector<Annotator> draw_annotators(std::size_t n, geometry::Random& rng,
       a.seconds_log_sd = o.diligent_log_sd;
     }
     a.activity = std::exp(o.activity_log_sd * rng.normal());
+    a.lapse_rate = o.lapse_rate;
     out.push_back(std::move(a));
   }
   return out;
@@ -271,7 +272,7 @@ Label label_judged(const Annotator& a, const Judgement& truth, geometry::Random&
     out.label = u_informed < a.careless_informed ? judged : (u_coin < 0.5 ? 1 : 0);
     out.seconds = std::clamp(a.median_seconds * std::exp(a.seconds_log_sd * z_time), 0.3, 60.0);
   } else {
-    out.label = judged;
+    out.label = u_informed < a.lapse_rate ? 1 - judged : judged;
     // Pairs near the person's threshold take longer (up to 1.6x).
     const double closeness = std::max(0.0, 1.0 - std::abs(out.perceived_score - threshold) / 0.25);
     out.seconds = std::clamp(

@@ -15,18 +15,17 @@ namespace {
 
 using geometry::Vec3;
 
+// The bundled model, loaded once. Never destroyed: a model file's library (XGBoost) tears its own
+// global state down at exit, and freeing a booster after that corrupts the heap.
 const learn::Classifier* default_model() {
-  static const std::string path = std::string(PREHEND_SOURCE_DIR) + "/models/default.model.json";
-  static const learn::LoadedClassifier loaded = [] {
-    if (!std::filesystem::exists(path)) return learn::LoadedClassifier{};
-    return learn::load_classifier(path);
-  }();
-  return loaded.classifier.get();
+  static const learn::LoadedClassifier* loaded = new learn::LoadedClassifier(
+      learn::load_classifier(std::string(PREHEND_SOURCE_DIR) + "/models/default.model.json"));
+  return loaded->classifier.get();
 }
 
 #define REQUIRE_DEFAULT_MODEL()                                                   \
   const learn::Classifier* model = default_model();                              \
-  if (model == nullptr) GTEST_SKIP() << "models/default.model.json is not there yet"
+  ASSERT_NE(model, nullptr)
 
 PredictOptions options() {
   PredictOptions o;

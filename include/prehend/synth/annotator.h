@@ -103,6 +103,7 @@ struct Annotator {
   double median_seconds = 22.0;       // median labelling time of an easy pair
   double seconds_log_sd = 0.45;       // sd of log(seconds) from label to label
   double careless_informed = 0.25;    // careless: chance a label follows the judgement at all
+  double lapse_rate = 0.03;           // diligent: chance a label is the opposite of the judgement
   double activity = 1.0;              // relative share of the crowd's labels this person makes
 };
 
@@ -121,6 +122,7 @@ struct PopulationOptions {
   double diligent_log_sd = 0.45;          // label-to-label sd of log(seconds)
   double careless_log_sd = 0.35;
   double activity_log_sd = 0.5;           // log-normal share of the labels
+  double lapse_rate = 0.03;               // diligent people's slips (a wrong button)
 };
 
 /// `n` annotators: bodies from body::draw_person, personal noise from `options`; exactly
@@ -176,7 +178,8 @@ struct Label {
 };
 
 /// How the annotator labels an already judged pair: diligent ones compare the perceived score
-/// (score + N(0, score_noise_sd)) with good_threshold + threshold_shift and take log-normal
+/// (score + N(0, score_noise_sd)) with good_threshold + threshold_shift (and slip with
+/// probability lapse_rate) and take log-normal
 /// time around median_seconds (longer for pairs near their threshold); careless ones follow the
 /// judgement with probability careless_informed, else toss a coin, in a few seconds.
 Label label_judged(const Annotator& annotator, const Judgement& truth, geometry::Random& rng,
