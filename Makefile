@@ -51,7 +51,7 @@ bench: build
 # The bundled default two-hand model (issue 5, docs/learning.md): the classifier with the best
 # by-object F1 among those with by-object precision >= 0.95 (else the best precision), trained
 # on the bundled synthetic crowd; its evaluation reports go to docs/default-model-*.json.
-CROWD_DB ?= data/synthetic/crowd.db
+CROWD_DB ?= data/synthetic/crowd.db  # opened read-only in effect; SQLite may leave -wal/-shm beside it (ignored)
 default-model: build
 	@# The selection rule (--classifier best) picks random-forest (by-object precision 0.926 vs
 	@# XGBoost's 0.906, neither reaches 0.95), but its file is 6 MB and it scores 4M pairs in 34 s
