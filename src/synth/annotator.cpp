@@ -13,8 +13,8 @@ namespace prehend::synth {
 namespace {
 
 const Vec3 kUp = Vec3::UnitY();
-const Vec3 kRight = Vec3::UnitX();       // the person's right (they face -z)
-const Vec3 kAway = -Vec3::UnitZ();       // away from the person, into the object
+const Vec3 kRight = Vec3::UnitX();  // the person's right (they face -z)
+const Vec3 kAway = -Vec3::UnitZ();  // away from the person, into the object
 
 // 0 at a, 1 at b, cubic in between (Hermite smoothstep); a < b.
 double smoothstep(double x, double a, double b) {
@@ -23,7 +23,9 @@ double smoothstep(double x, double a, double b) {
 }
 
 // 1 up to `ok`, falling smoothly to 0 at `max`.
-double falloff(double x, double ok, double max) { return 1.0 - smoothstep(x, ok, max); }
+double falloff(double x, double ok, double max) {
+  return 1.0 - smoothstep(x, ok, max);
+}
 
 // How much a force f at a palm with inward normal nu lies inside the friction cone of
 // coefficient mu: mu (f . nu) - |tangential part|; >= 0 inside. Concave in f.
@@ -36,8 +38,8 @@ double cone_margin(const Vec3& f, const Vec3& nu, double mu) {
 // cones, or infinity when no F in [-limit, limit] does. h(F) = min of the two margins is
 // concave, so its maximum is found by golden-section search and the feasible set is one
 // interval around it.
-double min_squeeze(const Vec3& a1, const Vec3& a2, const Vec3& u, const Vec3& nu1,
-                   const Vec3& nu2, double mu, double limit) {
+double min_squeeze(const Vec3& a1, const Vec3& a2, const Vec3& u, const Vec3& nu1, const Vec3& nu2,
+                   double mu, double limit) {
   auto h = [&](double F) {
     return std::min(cone_margin(a1 - F * u, nu1, mu), cone_margin(a2 + F * u, nu2, mu));
   };
@@ -86,7 +88,8 @@ double facing_comfort(const Vec3& nu, const Vec3& medial, const AnnotatorModel& 
 
 }  // namespace
 
-ObjectScene make_scene(std::string name, geometry::TriangleMesh mesh, const Vec3& centre_of_mass_m) {
+ObjectScene make_scene(std::string name, geometry::TriangleMesh mesh,
+                       const Vec3& centre_of_mass_m) {
   if (mesh.empty() || mesh.vertices.empty())
     throw InputError(name, "the annotator needs a mesh with triangles");
   if (!centre_of_mass_m.allFinite()) throw InputError(name, "the centre of mass is not finite");
@@ -126,7 +129,8 @@ std::vector<Annotator> draw_annotators(std::size_t n, geometry::Random& rng,
     a.careless = careless[i];
     a.threshold_shift = o.threshold_shift_sd * rng.normal();
     a.score_noise_sd = rng.uniform(o.score_noise_min, o.score_noise_max);
-    a.right_higher_bias_rad = o.right_higher_bias_mean_rad + o.right_higher_bias_sd_rad * rng.normal();
+    a.right_higher_bias_rad =
+        o.right_higher_bias_mean_rad + o.right_higher_bias_sd_rad * rng.normal();
     a.tolerance = std::exp(o.tolerance_log_sd * rng.normal());
     const double z_time = rng.normal();
     if (a.careless) {
@@ -152,8 +156,7 @@ BodyPlacement place_object(const body::Person& p, const ObjectScene& scene,
   const Vec3& c = scene.centre_of_mass_m;
   b.floor_y_m = c.y() - b.carry_height_m;
   b.torso_front_z_m = scene.box.max.z() + m.body_gap_m;
-  const double shoulder_y =
-      b.floor_y_m + p.shoulder_height_m - body::kShoulderJointBelowAcromion_m;
+  const double shoulder_y = b.floor_y_m + p.shoulder_height_m - body::kShoulderJointBelowAcromion_m;
   const double shoulder_z = b.torso_front_z_m + m.shoulder_behind_chest_m;
   const double half_span = 0.5 * body::shoulder_span_m(p);
   b.right_shoulder_m = Vec3(c.x() + half_span, shoulder_y, shoulder_z);
@@ -166,8 +169,8 @@ Judgement judge_noise_free(const Annotator& annotator, const ObjectScene& scene,
                            const AnnotatorModel& m) {
   const Vec3& p1 = right.position_m;
   const Vec3& p2 = left.position_m;
-  if (!p1.allFinite() || !p2.allFinite() || !right.normal.allFinite() ||
-      !left.normal.allFinite() || right.normal.norm() == 0.0 || left.normal.norm() == 0.0)
+  if (!p1.allFinite() || !p2.allFinite() || !right.normal.allFinite() || !left.normal.allFinite() ||
+      right.normal.norm() == 0.0 || left.normal.norm() == 0.0)
     throw InputError("pair", "palm positions and normals must be finite and non-zero");
   const Vec3 d = p1 - p2;
   const double s = d.norm();
@@ -189,10 +192,10 @@ Judgement judge_noise_free(const Annotator& annotator, const ObjectScene& scene,
     return falloff(ratio, m.reach_ok, m.reach_max) * falloff(lever, m.lever_ok, m.lever_max) *
            falloff(r.y(), 0.0, m.raise_max);
   };
-  j.reach = arm(p1 + m.palm_offset_m * n1, body.right_shoulder_m, j.reach_ratio_right,
-                j.lever_ratio_right) *
-            arm(p2 + m.palm_offset_m * n2, body.left_shoulder_m, j.reach_ratio_left,
-                j.lever_ratio_left);
+  j.reach =
+      arm(p1 + m.palm_offset_m * n1, body.right_shoulder_m, j.reach_ratio_right,
+          j.lever_ratio_right) *
+      arm(p2 + m.palm_offset_m * n2, body.left_shoulder_m, j.reach_ratio_left, j.lever_ratio_left);
 
   // Spread: against the shoulder span, and not too close for the object's width along u.
   const double span = body::shoulder_span_m(person);
@@ -233,9 +236,8 @@ Judgement judge_noise_free(const Annotator& annotator, const ObjectScene& scene,
   // inward normals; the squeeze F needed.
   j.squeeze = min_squeeze(0.5 * (kUp + D), 0.5 * (kUp - D), u, -n1, -n2, m.palm_friction,
                           4.0 * m.squeeze_max);
-  j.hold = std::isfinite(j.squeeze)
-               ? falloff(j.squeeze, tol * m.squeeze_ok, tol * m.squeeze_max)
-               : 0.0;
+  j.hold =
+      std::isfinite(j.squeeze) ? falloff(j.squeeze, tol * m.squeeze_ok, tol * m.squeeze_max) : 0.0;
 
   // Palm approach: the right palm's midline side is -x, the left palm's +x.
   j.approach = facing_comfort(-n1, -kRight, m) * facing_comfort(-n2, kRight, m);
@@ -275,9 +277,9 @@ Label label_judged(const Annotator& a, const Judgement& truth, geometry::Random&
     out.label = u_informed < a.lapse_rate ? 1 - judged : judged;
     // Pairs near the person's threshold take longer (up to 1.6x).
     const double closeness = std::max(0.0, 1.0 - std::abs(out.perceived_score - threshold) / 0.25);
-    out.seconds = std::clamp(
-        a.median_seconds * std::exp(a.seconds_log_sd * z_time) * (1.0 + 0.6 * closeness), 1.0,
-        600.0);
+    out.seconds =
+        std::clamp(a.median_seconds * std::exp(a.seconds_log_sd * z_time) * (1.0 + 0.6 * closeness),
+                   1.0, 600.0);
   }
   out.seconds = std::round(out.seconds * 1000.0) / 1000.0;  // a browser's millisecond clock
   return out;

@@ -146,7 +146,9 @@ void civil_from_days(std::int64_t z, int& y, unsigned& m, unsigned& d) {
   y = static_cast<int>(static_cast<std::int64_t>(yoe) + era * 400 + (m <= 2 ? 1 : 0));
 }
 
-std::int64_t to_ms(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1000.0)); }
+std::int64_t to_ms(double seconds) {
+  return static_cast<std::int64_t>(std::llround(seconds * 1000.0));
+}
 
 }  // namespace
 
@@ -179,7 +181,8 @@ std::string iso8601_utc(std::int64_t unix_ms) {
 SurfacePool sample_pool(const ObjectScene& scene, std::size_t count, geometry::Random& rng) {
   geometry::SampleOptions options;
   options.blue_noise = true;
-  const geometry::SurfaceSamples samples = geometry::sample_surface(scene.mesh, count, options, rng);
+  const geometry::SurfaceSamples samples =
+      geometry::sample_surface(scene.mesh, count, options, rng);
   return {samples.points, samples.normals};
 }
 
@@ -199,8 +202,9 @@ Proposal propose(ProposalKind kind, const ObjectScene& scene, const SurfacePool&
       std::vector<std::size_t> near = k_nearest(pool, moved, o.near_miss_k);
       near.erase(std::remove_if(near.begin(), near.end(),
                                 [&](std::size_t n) {
-                                  return n == other || (pool.points[n] - pool.points[other]).norm() <
-                                                           o.min_separation_m;
+                                  return n == other ||
+                                         (pool.points[n] - pool.points[other]).norm() <
+                                             o.min_separation_m;
                                 }),
                  near.end());
       if (!near.empty()) moved = near[static_cast<std::size_t>(rng.index(near.size()))];
@@ -244,12 +248,12 @@ CrowdReport run_crowd(data::GraspDatabase& db, const std::vector<CrowdModel>& mo
   if (o.annotators == 0) throw InputError("--annotators", "the crowd needs at least one annotator");
   if (o.pool_points < 2) throw InputError("crowd", "the surface pool needs at least two points");
   geometry::Random rng(o.seed);
-  const std::vector<Annotator> annotators = draw_annotators(
-      o.annotators, rng, o.population, "sim-s" + std::to_string(o.seed) + "-");
+  const std::vector<Annotator> annotators =
+      draw_annotators(o.annotators, rng, o.population, "sim-s" + std::to_string(o.seed) + "-");
   for (const Annotator& a : annotators)
     if (db.find_annotator(a.handle))
-      throw InputError(db.path(), "already holds annotator " + a.handle +
-                                      ": a crowd with seed " + std::to_string(o.seed) +
+      throw InputError(db.path(), "already holds annotator " + a.handle + ": a crowd with seed " +
+                                      std::to_string(o.seed) +
                                       " was run into it (use another seed or a new database)");
 
   std::int64_t clock_ms = o.epoch_unix_s * 1000;
@@ -288,9 +292,10 @@ CrowdReport run_crowd(data::GraspDatabase& db, const std::vector<CrowdModel>& mo
     draw.drawn_at = iso8601_utc(clock_ms);
     std::int64_t id = db.draw_model(rng, draw);
     // The database may hold models this crowd does not label: draw again, then fall back.
-    for (int attempt = 0; attempt < 32 && !by_id.count(id); ++attempt) id = db.draw_model(rng, draw);
-    const std::size_t mi = by_id.count(id) ? by_id.at(id)
-                                           : static_cast<std::size_t>(rng.index(models.size()));
+    for (int attempt = 0; attempt < 32 && !by_id.count(id); ++attempt)
+      id = db.draw_model(rng, draw);
+    const std::size_t mi =
+        by_id.count(id) ? by_id.at(id) : static_cast<std::size_t>(rng.index(models.size()));
 
     const Annotation a = annotate(annotators[ai], models[mi].scene, pools[mi], rng, o);
     const std::int64_t submit_ms = clock_ms + to_ms(a.label.seconds);
@@ -354,12 +359,12 @@ std::vector<CrowdModel> register_objects(data::GraspDatabase& db, const std::str
     CrowdModel model;
     if (const auto known = db.find_model_by_hash(file.record.content_sha256)) {
       model.model_id = known->id;
-      model.scene = make_scene(known->name, data::canonical_mesh(file.model, *known),
-                               known->centroid_m);
+      model.scene =
+          make_scene(known->name, data::canonical_mesh(file.model, *known), known->centroid_m);
     } else {
       model.model_id = db.add_model(file.record);
-      model.scene = make_scene(file.record.name, std::move(file.canonical_mesh),
-                               file.record.centroid_m);
+      model.scene =
+          make_scene(file.record.name, std::move(file.canonical_mesh), file.record.centroid_m);
     }
     out.push_back(std::move(model));
   }

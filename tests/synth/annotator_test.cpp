@@ -40,13 +40,13 @@ ObjectScene box(double w, double h, double d) {
 }
 
 TEST(Annotator, OppositeSidesOfABoxAtTheCentreOfMassHeightAreGood) {
-  for (const auto& size : {Vec3(0.4, 0.3, 0.3), Vec3(0.3, 0.2, 0.2), Vec3(0.45, 0.35, 0.35),
-                           Vec3(0.25, 0.4, 0.25)}) {
+  for (const auto& size :
+       {Vec3(0.4, 0.3, 0.3), Vec3(0.3, 0.2, 0.2), Vec3(0.45, 0.35, 0.35), Vec3(0.25, 0.4, 0.25)}) {
     const ObjectScene scene = box(size.x(), size.y(), size.z());
     const double y = size.y() / 2;
     for (const Annotator& a : people()) {
-      SCOPED_TRACE(::testing::Message() << "box " << size.transpose() << " stature "
-                                        << a.person.stature_m);
+      SCOPED_TRACE(::testing::Message()
+                   << "box " << size.transpose() << " stature " << a.person.stature_m);
       const Judgement j = judge_noise_free(a, scene, {Vec3(size.x() / 2, y, 0), Vec3::UnitX()},
                                            {Vec3(-size.x() / 2, y, 0), -Vec3::UnitX()});
       EXPECT_EQ(j.label, 1);
@@ -62,10 +62,10 @@ TEST(Annotator, BothHandsOnOneEndOfALongBarAreBad) {
   const ObjectScene bar = box(1.5, 0.05, 0.05);
   const double h = 0.05, e = 0.025;
   const std::vector<std::pair<PalmContact, PalmContact>> pairs = {
-      {{Vec3(0.70, h, 0), Vec3::UnitY()}, {Vec3(0.55, 0, 0), -Vec3::UnitY()}},      // top, bottom
-      {{Vec3(0.70, 0, 0), -Vec3::UnitY()}, {Vec3(0.55, 0, 0), -Vec3::UnitY()}},     // under
-      {{Vec3(0.70, e, e), Vec3::UnitZ()}, {Vec3(0.55, e, -e), -Vec3::UnitZ()}},     // near, far
-      {{Vec3(0.75, e, 0), Vec3::UnitX()}, {Vec3(0.60, e, e), Vec3::UnitZ()}},       // end face
+      {{Vec3(0.70, h, 0), Vec3::UnitY()}, {Vec3(0.55, 0, 0), -Vec3::UnitY()}},   // top, bottom
+      {{Vec3(0.70, 0, 0), -Vec3::UnitY()}, {Vec3(0.55, 0, 0), -Vec3::UnitY()}},  // under
+      {{Vec3(0.70, e, e), Vec3::UnitZ()}, {Vec3(0.55, e, -e), -Vec3::UnitZ()}},  // near, far
+      {{Vec3(0.75, e, 0), Vec3::UnitX()}, {Vec3(0.60, e, e), Vec3::UnitZ()}},    // end face
   };
   for (const Annotator& a : people())
     for (const auto& [right, left] : pairs) {
@@ -128,7 +128,8 @@ TEST(Annotator, OtherPlainCases) {
   // Near face and far face: pushing and hooking round the box.
   EXPECT_EQ(judge({0, 0.15, 0.15}, Vec3::UnitZ(), {0, 0.15, -0.15}, -Vec3::UnitZ()).label, 0);
   // Sides, but both palms near the front edge: gravity tips the box about the palm line.
-  const Judgement front = judge({0.2, 0.15, 0.12}, Vec3::UnitX(), {-0.2, 0.15, 0.12}, -Vec3::UnitX());
+  const Judgement front =
+      judge({0.2, 0.15, 0.12}, Vec3::UnitX(), {-0.2, 0.15, 0.12}, -Vec3::UnitX());
   EXPECT_NEAR(front.tip_lever_m, 0.12, 1e-12);
   EXPECT_EQ(front.label, 0);
   // Degenerate pairs are refused.
@@ -176,8 +177,8 @@ TEST(Annotator, MirrorAndTranslationInvariance) {
       const PalmContact right{p1, Vec3::UnitX()}, left{p2, Vec3::UnitY()};
       const Judgement j = judge_noise_free(a, b, right, left);
       const Vec3 m(-1, 1, 1);
-      const Judgement mirrored = judge_noise_free(
-          a, b, {p2.cwiseProduct(m), Vec3::UnitY()}, {p1.cwiseProduct(m), -Vec3::UnitX()});
+      const Judgement mirrored = judge_noise_free(a, b, {p2.cwiseProduct(m), Vec3::UnitY()},
+                                                  {p1.cwiseProduct(m), -Vec3::UnitX()});
       EXPECT_NEAR(j.score, mirrored.score, 1e-9);
       const Judgement translated =
           judge_noise_free(a, b_moved, {p1 + shift, Vec3::UnitX()}, {p2 + shift, Vec3::UnitY()});
@@ -236,8 +237,8 @@ TEST(Annotator, DrawnPopulationHasTheCarelessShareAndPersonalNoise) {
   for (std::size_t n : {10u, 50u, 120u}) {
     geometry::Random rng(n);
     const std::vector<Annotator> crowd = draw_annotators(n, rng);
-    const auto careless = std::count_if(crowd.begin(), crowd.end(),
-                                        [](const Annotator& a) { return a.careless; });
+    const auto careless =
+        std::count_if(crowd.begin(), crowd.end(), [](const Annotator& a) { return a.careless; });
     EXPECT_EQ(static_cast<std::size_t>(careless), static_cast<std::size_t>(std::llround(0.15 * n)));
     EXPECT_EQ(crowd.front().handle, "sim-" + std::string(n >= 100 ? "001" : "01"));
     double shift_sq = 0;

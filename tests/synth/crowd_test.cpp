@@ -235,10 +235,11 @@ TEST(Crowd, DiligenceFilterFindsTheCarelessLabels) {
   }
   const double precision = tp + fp ? static_cast<double>(tp) / (tp + fp) : 0.0;
   const double recall = tp + fn ? static_cast<double>(tp) / (tp + fn) : 0.0;
-  std::printf("[ figures  ] %zu labels (%zu careless), mean %.2f s, threshold %.3f s: flagged %lld, "
-              "precision %.3f, recall %.3f\n",
-              r.labels, r.careless_labels, filter.mean_seconds, filter.threshold_seconds,
-              static_cast<long long>(filter.flagged), precision, recall);
+  std::printf(
+      "[ figures  ] %zu labels (%zu careless), mean %.2f s, threshold %.3f s: flagged %lld, "
+      "precision %.3f, recall %.3f\n",
+      r.labels, r.careless_labels, filter.mean_seconds, filter.threshold_seconds,
+      static_cast<long long>(filter.flagged), precision, recall);
   EXPECT_EQ(filter.flagged, tp + fp);
   EXPECT_GT(precision, 0.95);
   EXPECT_GT(recall, 0.7);
@@ -294,9 +295,9 @@ TEST(CrowdCli, LabelsTheObjectsOfAFolder) {
       {PREHEND_BIN, "synth", "objects", "--out", objects, "--count", "4", "--seed", "3"},
       dir.dir());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::vector<std::string> crowd = {PREHEND_BIN, "synth", "crowd", "--objects", objects,
-                                          "--db", db_path, "--annotators", "7", "--labels", "60",
-                                          "--seed", "2"};
+  const std::vector<std::string> crowd = {
+      PREHEND_BIN,    "synth", "crowd",    "--objects", objects,  "--db", db_path,
+      "--annotators", "7",     "--labels", "60",        "--seed", "2"};
   r = prehend::test::run_command(crowd, dir.dir());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("60 labels"), std::string::npos) << r.out;

@@ -24,10 +24,10 @@ using geometry::Vec3;
 /// An object as the annotator sees it: the surface in the canonical frame and its centre of
 /// mass (seed 000: the solid's centroid).
 struct ObjectScene {
-  std::string name;                                  // model name, for reports
-  geometry::TriangleMesh mesh;                       // canonical frame, metres
-  Vec3 centre_of_mass_m = Vec3::Zero();              // canonical frame
-  geometry::BoundingBox box;                         // of mesh.vertices
+  std::string name;                      // model name, for reports
+  geometry::TriangleMesh mesh;           // canonical frame, metres
+  Vec3 centre_of_mass_m = Vec3::Zero();  // canonical frame
+  geometry::BoundingBox box;             // of mesh.vertices
 };
 
 /// `mesh` and its centre of mass as a scene (computes the box). Throws InputError for an
@@ -38,10 +38,10 @@ ObjectScene make_scene(std::string name, geometry::TriangleMesh mesh, const Vec3
 /// in metres, angles in radians; "ss(x; a, b)" below is the smoothstep from 0 at a to 1 at b.
 struct AnnotatorModel {
   // Where the object is held (the standard carrying position).
-  double carry_lift = 0.7;            // centre of mass at knuckle + this x (elbow - knuckle): waist
-  double body_gap_m = 0.03;           // object's near side (max z) this far in front of the torso
+  double carry_lift = 0.7;   // centre of mass at knuckle + this x (elbow - knuckle): waist
+  double body_gap_m = 0.03;  // object's near side (max z) this far in front of the torso
   double shoulder_behind_chest_m = 0.08;  // shoulder joint centre behind the torso's front
-  double palm_offset_m = 0.025;       // grip centre this far out of the surface along the normal
+  double palm_offset_m = 0.025;  // grip centre this far out of the surface along the normal
   // Reach, per arm, from the shoulder joint to the grip centre, in units of the arm's reach:
   // the distance rho (1 - ss(rho; reach_ok, reach_max): a straight arm is the limit), the
   // horizontal part (1 - ss(h; lever_ok, lever_max): a far forward or sideways reach loads the
@@ -63,7 +63,7 @@ struct AnnotatorModel {
   // of mass above that line x sin(sway); score 1 - ss(lever; ok, max).
   double tip_lever_ok_m = 0.04;
   double tip_lever_max_m = 0.14;
-  double sway_rad = 0.17;             // about 10 degrees of sway while walking
+  double sway_rad = 0.17;  // about 10 degrees of sway while walking
   // Holding: palm friction and the squeeze needed (per unit weight) to keep both palm forces in
   // their friction cones; score 1 - ss(squeeze; ok, max), 0 when no squeeze works.
   double palm_friction = 0.6;
@@ -71,12 +71,12 @@ struct AnnotatorModel {
   double squeeze_max = 4.0;
   // Palm approach: comfort of the palm's facing (the inward normal) by direction, mixed by the
   // squared direction cosines. "Medial" faces the body's midline (the right palm facing -x).
-  double facing_medial = 1.0;         // a squeeze from the sides
-  double facing_up = 0.95;            // palm under the object
-  double facing_down = 0.85;          // palm on top
-  double facing_forward = 0.45;       // palm on the near side, pushing away from the body
-  double facing_back = 0.35;          // palm behind the object, facing the body
-  double facing_lateral = 0.05;       // palm facing outwards: the hand on the far side's face
+  double facing_medial = 1.0;    // a squeeze from the sides
+  double facing_up = 0.95;       // palm under the object
+  double facing_down = 0.85;     // palm on top
+  double facing_forward = 0.45;  // palm on the near side, pushing away from the body
+  double facing_back = 0.35;     // palm behind the object, facing the body
+  double facing_lateral = 0.05;  // palm facing outwards: the hand on the far side's face
   // Crossed arms: the right palm left of the left palm by c = x2 - x1; score 1 - ss(c; ok, max).
   double cross_ok_m = 0.02;
   double cross_max_m = 0.12;
@@ -86,43 +86,43 @@ struct AnnotatorModel {
   // the next (tilt_max - tilt_ok).
   double tilt_ok_rad = 0.20;
   double tilt_max_rad = 0.50;
-  double good_threshold = 0.5;        // noise-free label: score >= this
+  double good_threshold = 0.5;  // noise-free label: score >= this
 };
 
 /// One simulated person and the way they label.
 struct Annotator {
-  std::string handle;                 // "sim-s<seed>-<nn>" in a crowd
+  std::string handle;  // "sim-s<seed>-<nn>" in a crowd
   body::Person person;
-  bool careless = false;              // fast, near-random labels (the diligence filter's target)
-  double threshold_shift = 0.0;       // personal strictness: added to good_threshold
-  double score_noise_sd = 0.08;       // sd of the perception noise added to each score
+  bool careless = false;                // fast, near-random labels (the diligence filter's target)
+  double threshold_shift = 0.0;         // personal strictness: added to good_threshold
+  double score_noise_sd = 0.08;         // sd of the perception noise added to each score
   double right_higher_bias_rad = 0.15;  // seed 000's tendency: right-higher tilts are tolerated
                                         // this much more, left-higher ones this much less
-  double tolerance = 1.0;             // scales the ok/max bands of spread (wide), balance,
-                                      // tipping, squeeze and tilt: > 1 lenient, < 1 strict
-  double median_seconds = 22.0;       // median labelling time of an easy pair
-  double seconds_log_sd = 0.45;       // sd of log(seconds) from label to label
-  double careless_informed = 0.25;    // careless: chance a label follows the judgement at all
-  double lapse_rate = 0.03;           // diligent: chance a label is the opposite of the judgement
-  double activity = 1.0;              // relative share of the crowd's labels this person makes
+  double tolerance = 1.0;               // scales the ok/max bands of spread (wide), balance,
+                                        // tipping, squeeze and tilt: > 1 lenient, < 1 strict
+  double median_seconds = 22.0;         // median labelling time of an easy pair
+  double seconds_log_sd = 0.45;         // sd of log(seconds) from label to label
+  double careless_informed = 0.25;      // careless: chance a label follows the judgement at all
+  double lapse_rate = 0.03;             // diligent: chance a label is the opposite of the judgement
+  double activity = 1.0;                // relative share of the crowd's labels this person makes
 };
 
 /// How the population of annotators varies (draw_annotators).
 struct PopulationOptions {
-  double careless_share = 0.15;           // round(share x n) annotators are careless
-  double threshold_shift_sd = 0.06;       // normal
-  double score_noise_min = 0.04, score_noise_max = 0.12;   // uniform
-  double right_higher_bias_mean_rad = 0.15;  // about 9 degrees
+  double careless_share = 0.15;      // round(share x n) annotators are careless
+  double threshold_shift_sd = 0.06;  // normal
+  double score_noise_min = 0.04, score_noise_max = 0.12;  // uniform
+  double right_higher_bias_mean_rad = 0.15;               // about 9 degrees
   double right_higher_bias_sd_rad = 0.04;
   double tolerance_log_sd = 0.2;          // log-normal personal tolerance around 1
   double diligent_median_seconds = 22.0;  // log-normal over people, log sd below
   double diligent_median_log_sd = 0.35;
   double careless_median_seconds = 1.5;
   double careless_median_log_sd = 0.2;
-  double diligent_log_sd = 0.45;          // label-to-label sd of log(seconds)
+  double diligent_log_sd = 0.45;  // label-to-label sd of log(seconds)
   double careless_log_sd = 0.35;
-  double activity_log_sd = 0.5;           // log-normal share of the labels
-  double lapse_rate = 0.03;               // diligent people's slips (a wrong button)
+  double activity_log_sd = 0.5;  // log-normal share of the labels
+  double lapse_rate = 0.03;      // diligent people's slips (a wrong button)
 };
 
 /// `n` annotators: bodies from body::draw_person, personal noise from `options`; exactly
@@ -134,7 +134,7 @@ std::vector<Annotator> draw_annotators(std::size_t n, geometry::Random& rng,
 
 /// Where the person holds the object, in the object's canonical frame.
 struct BodyPlacement {
-  Vec3 right_shoulder_m;   // shoulder joint centres
+  Vec3 right_shoulder_m;  // shoulder joint centres
   Vec3 left_shoulder_m;
   double torso_front_z_m;  // the torso's front plane (z); the object lies at smaller z
   double carry_height_m;   // height of the centre of mass above the floor
@@ -156,10 +156,10 @@ struct Judgement {
   double reach_ratio_right = 0.0, reach_ratio_left = 0.0;  // |grip - shoulder| / reach
   double lever_ratio_right = 0.0, lever_ratio_left = 0.0;  // horizontal part / reach
   double spread_m = 0.0;
-  double imbalance = 0.0;     // |D| per unit weight
-  double tip_lever_m = 0.0;   // including the sway term
-  double squeeze = 0.0;       // needed squeeze per unit weight (infinity: cannot be held)
-  double tilt_rad = 0.0;      // > 0: right palm higher
+  double imbalance = 0.0;    // |D| per unit weight
+  double tip_lever_m = 0.0;  // including the sway term
+  double squeeze = 0.0;      // needed squeeze per unit weight (infinity: cannot be held)
+  double tilt_rad = 0.0;     // > 0: right palm higher
 };
 
 /// The annotator's judgement of the pair without personal noise, threshold shift or

@@ -39,15 +39,15 @@ struct Proposal {
 };
 
 struct ProposalOptions {
-  double mirror_jitter_rel = 0.03;  // sd of the mirror target's height and depth, x model size
+  double mirror_jitter_rel = 0.03;    // sd of the mirror target's height and depth, x model size
   std::size_t mirror_candidates = 6;  // the left palm: one of this many points nearest the target
   // Aiming a palm at a point with outward normal n (weight (n . side)^2 + aim_under
   // max(0, -n . y)^2 + aim_other, side = +x for the right palm, -x for the left).
   double aim_under = 0.7;
   double aim_other = 0.05;
-  std::size_t near_miss_k = 24;     // a near miss moves a palm to one of its k nearest points
-  double crossed_share = 0.1;       // random pairs with the right palm on the left
-  double min_separation_m = 0.01;   // palms closer than this are not proposed
+  std::size_t near_miss_k = 24;    // a near miss moves a palm to one of its k nearest points
+  double crossed_share = 0.1;      // random pairs with the right palm on the left
+  double min_separation_m = 0.01;  // palms closer than this are not proposed
 };
 
 /// One pair of the given kind from the pool (>= 2 points). Right palm = larger x except for
@@ -63,12 +63,12 @@ struct CrowdOptions {
   PopulationOptions population;
   AnnotatorModel model;
   ProposalOptions proposal;
-  std::size_t pool_points = 256;  // surface samples per model
+  std::size_t pool_points = 256;   // surface samples per model
   double good_intent = 0.6;        // chance a diligent annotator sets out to give a good example
   std::size_t good_attempts = 10;  // plausible candidates they try before settling for one
-  double near_miss_share = 0.4;   // bad examples: a near miss; the rest are random pairs
-  double retry_seconds = 3.0;     // added to the labelling time per discarded candidate
-  double gap_min_seconds = 3.0;   // between one submit and the next display (uniform)
+  double near_miss_share = 0.4;    // bad examples: a near miss; the rest are random pairs
+  double retry_seconds = 3.0;      // added to the labelling time per discarded candidate
+  double gap_min_seconds = 3.0;    // between one submit and the next display (uniform)
   double gap_max_seconds = 12.0;
   std::int64_t epoch_unix_s = 1767603600;  // 2026-01-05T09:00:00Z: the simulated clock's start
 };
@@ -97,9 +97,9 @@ struct CrowdReport {
   std::size_t models = 0;
   std::size_t annotators = 0, careless_annotators = 0;
   std::size_t labels = 0, good = 0, bad = 0;
-  std::size_t careless_labels = 0;  // by careless annotators
-  std::size_t truth_good = 0;       // noise-free label 1
-  std::size_t agree_with_truth = 0; // label == noise-free label
+  std::size_t careless_labels = 0;   // by careless annotators
+  std::size_t truth_good = 0;        // noise-free label 1
+  std::size_t agree_with_truth = 0;  // label == noise-free label
   double mean_seconds = 0.0;
 };
 
