@@ -14,7 +14,8 @@ void add_db_command(CLI::App& app);
 /// Adds `prehend serve` (src/cli/serve.cpp): the crowdsourcing server.
 void add_serve_command(CLI::App& app);
 
-/// Adds `prehend synth objects` (src/cli/synth.cpp): the synthetic object catalogue.
+/// Adds `prehend synth objects` and `prehend synth crowd` (src/cli/synth.cpp): the synthetic
+/// object catalogue (docs/synth.md) and the simulated crowd (docs/annotator.md).
 void add_synth_command(CLI::App& app);
 
 /// Adds `prehend comfort` (src/cli/comfort.cpp): comfort of two-hand grasps (docs/comfort.md).
