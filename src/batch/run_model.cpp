@@ -1,5 +1,5 @@
-// One model of a batch: exactly the steps of `prehend predict` (src/cli/predict.cpp): read ->
-// canonical frame -> twohand::predict -> back to the input's frame and unit -> JSON and PNG.
+// One model of a batch: the steps of `prehend predict` (twohand::predict_model, which the CLI
+// calls too), then the JSON and PNG written atomically with a sidecar for resuming.
 #include "run_model.h"
 
 #include "prehend/data/sha256.h"
@@ -7,6 +7,7 @@
 #include "prehend/geometry/frame.h"
 #include "prehend/io/read_model.h"
 #include "prehend/io/units.h"
+#include "prehend/twohand/predict_model.h"
 #include "prehend/twohand/render.h"
 #include "prehend/twohand/report.h"
 
@@ -101,33 +102,20 @@ ModelOutcome run_model(const CatalogueEntry& entry, std::size_t index, const Mod
     geometry::CanonicalOptions canonical_options;
     canonical_options.fit_to_box = options.fit_box;
 
-    const io::Model model = io::read_model(entry.path, read);
-    if (model.kind != io::ModelKind::Mesh)
-      throw InputError(entry.path, "predict needs a triangle mesh, not a point cloud");
-    const bool closed = model.repair && model.repair->closed;
-    const geometry::CanonicalTransform to_canonical = geometry::canonical_transform(
-        model_frame, geometry::bounding_box(model.mesh.vertices), canonical_options);
-    const geometry::TriangleMesh canonical = geometry::transformed(model.mesh, to_canonical);
     twohand::PredictOptions predict_options = options.predict;
     predict_options.threads = context.threads_per_model;
-    const twohand::TwoHandResult in_canonical =
-        twohand::predict(canonical, closed, *context.classifier->classifier, predict_options);
-    twohand::TwoHandResult result =
-        twohand::to_input_frame(in_canonical, to_canonical, model.metres_per_unit);
-    for (const std::string& w : model.warnings) result.warnings.insert(result.warnings.begin(), w);
-
-    twohand::ReportContext report_context;
+    const twohand::ModelPrediction p =
+        twohand::predict_model(entry.path, read, model_frame, canonical_options,
+                               *context.classifier->classifier, predict_options);
+    const twohand::TwoHandResult& result = p.result;
+    twohand::ReportContext report_context = twohand::report_context(
+        p, context.classifier->envelope.classifier, options.classifier_file);
     report_context.model_path = entry.path;
-    report_context.unit = model.unit;
-    report_context.frame = model_frame;
-    report_context.classifier_name = context.classifier->envelope.classifier;
-    report_context.classifier_file = options.classifier_file;
-    report_context.triangles = model.mesh.num_triangles();
     const nlohmann::ordered_json report = twohand::result_json(result, report_context);
 
     write_text_atomically(json_path, report.dump(2) + "\n");
     const fs::path png_tmp = out / (entry.id + ".tmp.png");
-    twohand::write_png(png_tmp.string(), twohand::render_grasps(canonical, in_canonical.grasps));
+    twohand::write_png(png_tmp.string(), twohand::render_grasps(p.canonical, p.in_canonical.grasps));
     fs::rename(png_tmp, png_path);
 
     outcome.status = Status::Done;

@@ -1,6 +1,7 @@
 // prehend batch CATALOGUE --out DIR [predict options] [--workers N]: `prehend predict` for
 // every model of a parts catalogue, in threads, and over MPI ranks under mpirun or srun
 // (docs/batch.md).
+#include "model_options.h"
 #include "prehend/batch/batch.h"
 #include "prehend/cli/commands.h"
 #include "prehend/error.h"
@@ -64,15 +65,7 @@ void add_batch_command(CLI::App& app) {
       ->required();
   command->add_option("--model", args->options.classifier_file, "trained classifier (prehend train)")
       ->capture_default_str();
-  command->add_option("--samples", p.samples, "surface samples (blue noise)")->capture_default_str();
-  command->add_option("--top", p.top_k, "grasps to return")->capture_default_str();
-  command->add_option("--seed", p.seed, "seed of the surface sampling")->capture_default_str();
-  command->add_option("--nms-radius", p.nms_radius_rel,
-                      "grasps closer than this x the model's size at both palms are one")
-      ->capture_default_str();
-  command->add_option("--max-spread", p.max_spread_m,
-                      "skip pairs further apart than this (m); 0: the largest grip span")
-      ->capture_default_str();
+  add_grasp_search_options(*command, p);
   command->add_option("--threads", p.threads, "threads per model; 0: cores / workers")
       ->capture_default_str();
   command->add_option("--unit", args->options.unit,

@@ -51,4 +51,21 @@ geometry::CanonicalOptions canonical_options(const ModelArgs& args) {
   return options;
 }
 
+void add_grasp_search_options(CLI::App& command, twohand::PredictOptions& options) {
+  command.add_option("--samples", options.samples, "surface samples (blue noise)")
+      ->capture_default_str();
+  command.add_option("--top", options.top_k, "grasps to return")->capture_default_str();
+  command.add_option("--seed", options.seed, "seed of the surface sampling")->capture_default_str();
+  command.add_option("--nms-radius", options.nms_radius_rel,
+                     "grasps closer than this x the model's size at both palms are one")
+      ->capture_default_str();
+  command.add_option("--tie-resolution", options.tie_resolution,
+                     "probabilities this close are a tie, won by the pair nearer the centre of "
+                     "mass; 0: exact ties only")
+      ->capture_default_str();
+  command.add_option("--max-spread", options.max_spread_m,
+                     "skip pairs further apart than this (m); 0: the largest grip span")
+      ->capture_default_str();
+}
+
 }  // namespace prehend::cli

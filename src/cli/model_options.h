@@ -4,6 +4,7 @@
 
 #include "prehend/geometry/frame.h"
 #include "prehend/io/read_model.h"
+#include "prehend/twohand/predict.h"
 
 #include <CLI/CLI.hpp>
 
@@ -30,5 +31,9 @@ io::ReadOptions read_options(const ModelArgs& args);
 geometry::Frame frame(const ModelArgs& args);
 /// The canonical-frame options the arguments ask for (--fit-box).
 geometry::CanonicalOptions canonical_options(const ModelArgs& args);
+
+/// Adds the grasp search options predict and batch share: --samples, --top, --seed,
+/// --nms-radius, --tie-resolution, --max-spread.
+void add_grasp_search_options(CLI::App& command, twohand::PredictOptions& options);
 
 }  // namespace prehend::cli

@@ -12,6 +12,7 @@
 #include "prehend/io/read_model.h"
 #include "prehend/learn/model_file.h"
 #include "prehend/twohand/predict.h"
+#include "prehend/twohand/predict_model.h"
 #include "prehend/twohand/render.h"
 #include "prehend/twohand/report.h"
 
@@ -95,41 +96,25 @@ void run(const PredictArgs& args) {
     throw InputError(args.classifier_file, "model was trained on \"" +
                                                loaded.envelope.feature_definition +
                                                "\" features, not seed 000's pair features");
-  const io::Model model = io::read_model(args.model.path, read_options(args.model));
-  if (model.kind != io::ModelKind::Mesh)
-    throw InputError(args.model.path, "predict needs a triangle mesh, not a point cloud");
-  const bool closed = model.repair && model.repair->closed;
-
-  // Into the canonical frame, predict, and back: the one place results change frame and unit.
-  const geometry::CanonicalTransform to_canonical = geometry::canonical_transform(
-      model_frame, geometry::bounding_box(model.mesh.vertices), canonical_options(args.model));
-  const geometry::TriangleMesh canonical = geometry::transformed(model.mesh, to_canonical);
-  const twohand::TwoHandResult in_canonical =
-      twohand::predict(canonical, closed, *loaded.classifier, args.options);
-  twohand::TwoHandResult result =
-      twohand::to_input_frame(in_canonical, to_canonical, model.metres_per_unit);
-  for (const std::string& w : model.warnings) result.warnings.insert(result.warnings.begin(), w);
-
-  twohand::ReportContext context;
-  context.model_path = args.model.path;
-  context.unit = model.unit;
-  context.frame = model_frame;
-  context.classifier_name = loaded.envelope.classifier;
-  context.classifier_file = args.classifier_file;
-  context.triangles = model.mesh.num_triangles();
+  const twohand::ModelPrediction p =
+      twohand::predict_model(args.model.path, read_options(args.model), model_frame,
+                             canonical_options(args.model), *loaded.classifier, args.options);
+  const twohand::ReportContext context =
+      twohand::report_context(p, loaded.envelope.classifier, args.classifier_file);
+  const twohand::TwoHandResult& result = p.result;
   nlohmann::ordered_json report = twohand::result_json(result, context);
-  if (args.comfort) add_comfort(report, args, canonical, closed, in_canonical);
+  if (args.comfort) add_comfort(report, args, p.canonical, p.closed, p.in_canonical);
 
   if (!args.quiet) std::cout << twohand::result_table(result, context);
   if (args.json_out) write_text(*args.json_out, report.dump(2) + "\n");
   if (args.html_out) {
-    geometry::TriangleMesh in_unit = model.mesh;
-    for (geometry::Vec3& v : in_unit.vertices) v /= model.metres_per_unit;
+    geometry::TriangleMesh in_unit = p.model.mesh;
+    for (geometry::Vec3& v : in_unit.vertices) v /= p.model.metres_per_unit;
     io::write_html_report(*args.html_out, "Prehend two-hand grasps: " + args.model.path, "predict",
                           twohand::viewer_json(report, in_unit));
   }
   if (args.png_out)
-    twohand::write_png(*args.png_out, twohand::render_grasps(canonical, in_canonical.grasps));
+    twohand::write_png(*args.png_out, twohand::render_grasps(p.canonical, p.in_canonical.grasps));
 }
 
 }  // namespace
@@ -142,17 +127,7 @@ void add_predict_command(CLI::App& app) {
   add_model_options(*command, args->model);
   command->add_option("--model", args->classifier_file, "trained classifier (prehend train)")
       ->capture_default_str();
-  command->add_option("--samples", args->options.samples, "surface samples (blue noise)")
-      ->capture_default_str();
-  command->add_option("--top", args->options.top_k, "grasps to return")->capture_default_str();
-  command->add_option("--seed", args->options.seed, "seed of the surface sampling")
-      ->capture_default_str();
-  command->add_option("--nms-radius", args->options.nms_radius_rel,
-                      "grasps closer than this x the model's size at both palms are one")
-      ->capture_default_str();
-  command->add_option("--max-spread", args->options.max_spread_m,
-                      "skip pairs further apart than this (m); 0: the largest grip span")
-      ->capture_default_str();
+  add_grasp_search_options(*command, args->options);
   command->add_option("--threads", args->options.threads, "0: all cores")->capture_default_str();
   command->add_option("--json", args->json_out, "write the result as JSON (- for stdout)");
   command->add_option("--html", args->html_out, "write an interactive HTML viewer");

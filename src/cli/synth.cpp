@@ -68,6 +68,8 @@ void add_synth_command(CLI::App& app) {
     std::size_t count = synth::families().size();
     std::uint64_t seed = 1;
     synth::TessellationOptions tessellation;
+    std::size_t scaled_copies = 0;
+    double scale_min = 0.8, scale_max = 1.25;
   };
   auto args = std::make_shared<ObjectsArgs>();
   CLI::App* objects = synth_cmd->add_subcommand(
@@ -84,11 +86,24 @@ void add_synth_command(CLI::App& app) {
                       "STL angle between neighbouring facets, radians")
       ->check(CLI::Range(0.01, 1.0))
       ->capture_default_str();
+  objects->add_option("--scaled-copies", args->scaled_copies,
+                      "scaled copies of the objects appended after them (seed 000: 20 for 50)")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{100000}))
+      ->capture_default_str();
+  objects->add_option("--scale-min", args->scale_min, "smallest scale factor of a copy")
+      ->check(CLI::Range(0.01, 100.0))
+      ->capture_default_str();
+  objects->add_option("--scale-max", args->scale_max, "largest scale factor of a copy")
+      ->check(CLI::Range(0.01, 100.0))
+      ->capture_default_str();
   objects->callback([args] {
     synth::CatalogueOptions options;
     options.count = args->count;
     options.seed = args->seed;
     options.tessellation = args->tessellation;
+    options.scaled_copies = args->scaled_copies;
+    options.scale_min = args->scale_min;
+    options.scale_max = args->scale_max;
     const auto written = synth::write_catalogue(args->out, options);
     for (const auto& w : written)
       std::cout << w.spec.name << "  " << w.spec.family << "  " << w.triangles << " triangles ("

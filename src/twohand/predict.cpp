@@ -24,14 +24,23 @@ double seconds_since(Clock::time_point t0) {
 }
 
 // A scored ordered pair: pair = i N + j for right palm sample i and left palm sample j.
+// level is the probability in units of the tie resolution (rounded down), lever the squared
+// distance from the palms' midpoint to the centre of mass.
 struct Candidate {
   double probability;
+  double level;
+  float lever;
   std::uint64_t pair;
 };
 
-// The one ranking order: higher probability first, ties by pair index (deterministic).
+// The one ranking order: higher probability level first; within a level (a tie) the pair
+// nearer the centre of mass, then the lower pair index (deterministic). The six features do
+// not see how high a level pair of palms sits (docs/predict.md), so equally scored pairs at the
+// top and at the middle of a box's sides would otherwise be ordered by sample index.
 bool better(const Candidate& a, const Candidate& b) {
-  return a.probability > b.probability || (a.probability == b.probability && a.pair < b.pair);
+  if (a.level != b.level) return a.level > b.level;
+  if (a.lever != b.lever) return a.lever < b.lever;
+  return a.pair < b.pair;
 }
 
 // Candidates kept for the final selection; beyond twice this many, the pool is cut back to the
@@ -52,6 +61,8 @@ void check_options(const PredictOptions& o) {
     throw InputError("oversampling", "must be at least 1");
   if (!(std::isfinite(o.min_size_m) && o.min_size_m >= 0.0))
     throw InputError("min_size_m", "must be a non-negative number");
+  if (!(std::isfinite(o.tie_resolution) && o.tie_resolution >= 0.0 && o.tie_resolution <= 0.1))
+    throw InputError("--tie-resolution", "must be a number in [0, 0.1]");
   if (o.chunk_pairs < 1) throw InputError("chunk_pairs", "must be at least 1");
 }
 
@@ -184,7 +195,12 @@ TwoHandResult predict(const geometry::TriangleMesh& mesh, bool closed,
     for (std::size_t k = 0; k < kept; ++k) {
       PREHEND_CHECK(std::isfinite(p[k]) && p[k] >= 0.0 && p[k] <= 1.0,
                     "classifier " + classifier.name() + " returned a probability outside [0, 1]");
-      pool.push_back({p[k], chunk_pairs[k]});
+      const std::uint64_t pair = chunk_pairs[k];
+      const Vec3 midpoint = 0.5 * (samples.points[pair / n] + samples.points[pair % n]);
+      const double level =
+          options.tie_resolution > 0.0 ? std::floor(p[k] / options.tie_resolution) : p[k];
+      pool.push_back({p[k], level, static_cast<float>((midpoint - mp.centroid_m).squaredNorm()),
+                      pair});
     }
     if (pool.size() > 2 * kPoolCap) {
       std::nth_element(pool.begin(), pool.begin() + kPoolCap, pool.end(), better);

@@ -36,4 +36,30 @@ TEST(SynthCli, ObjectsWritesManifestAndFiles) {
   fs::remove_all(dir);
 }
 
+// --scaled-copies appends copies of the originals (seed 000: 50 models plus 20 scaled copies).
+TEST(SynthCli, ScaledCopiesAreAppendedWithTheirFactorAndOriginal) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("prehend_synth_cli_scaled_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  ASSERT_EQ(run("synth objects --out " + dir.string() +
+                " --count 2 --seed 4 --scaled-copies 1 --scale-min 1.1 --scale-max 1.2"),
+            0);
+  std::ifstream in(dir / "manifest.json");
+  const nlohmann::json manifest = nlohmann::json::parse(in);
+  EXPECT_EQ(manifest["scaled_copies"].get<int>(), 1);
+  ASSERT_EQ(manifest["objects"].size(), 3u);
+  const auto& copy = manifest["objects"][2];
+  const std::string from = copy["scaled_from"].get<std::string>();
+  EXPECT_TRUE(from == manifest["objects"][0]["name"] || from == manifest["objects"][1]["name"]) << from;
+  EXPECT_GE(copy["scale"].get<double>(), 1.1);
+  EXPECT_LT(copy["scale"].get<double>(), 1.2);
+  EXPECT_TRUE(fs::is_regular_file(dir / copy["stl"].get<std::string>()));
+  const std::string out = " --out " + dir.string() + "_bad --count 2";
+  EXPECT_EQ(run("synth objects" + out + " --scaled-copies 1 --scale-min 1.3 --scale-max 1.2"), 2);
+  EXPECT_EQ(run("synth objects" + out + " --scaled-copies -1"), 2);
+  EXPECT_EQ(run("synth objects" + out + " --scaled-copies 1 --scale-min 0"), 2);
+  fs::remove_all(dir);
+  fs::remove_all(dir.string() + "_bad");
+}
+
 }  // namespace

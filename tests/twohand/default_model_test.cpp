@@ -42,12 +42,11 @@ TEST(TwoHandDefaultModel, BoxIsLiftedByOppositeSideFacesWithinShoulderSpan) {
   // Opposite side faces: the palms' normals point apart along a horizontal axis.
   EXPECT_LT(g.right.normal.dot(g.left.normal), -0.99);
   EXPECT_LT(std::abs(g.right.normal.y()), 0.01) << "a palm on the top or bottom face";
-  // On the side faces' height, strictly inside it (not on an edge). Issue 6 asks for "near the
-  // height of the centre of mass" (within a quarter of the height): the bundled model of
-  // 2026-12-13 grasps 0.11-0.14 m above the centre of a 0.3 m box, so that is not met yet
-  // (recorded in the issue note); this checks what holds.
-  EXPECT_LT(std::abs(g.right.position.y()), 0.49 * size.y());
-  EXPECT_LT(std::abs(g.left.position.y()), 0.49 * size.y());
+  // Near the height of the centre of mass (the origin): within a quarter of the box's height.
+  // The six features do not see the height of a level pair; the ranking's tie-break towards the
+  // centre of mass does (docs/predict.md).
+  EXPECT_LT(std::abs(g.right.position.y()), 0.25 * size.y());
+  EXPECT_LT(std::abs(g.left.position.y()), 0.25 * size.y());
   // A spread a person's shoulders span (P95 man's biacromial breadth 0.447 m, ERGONOMICS.md).
   const double spread = (g.right.position - g.left.position).norm();
   EXPECT_LT(spread, body::person_at_percentile(body::Sex::Male, 95).shoulder_breadth_m + 0.05);

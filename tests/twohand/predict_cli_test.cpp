@@ -160,6 +160,8 @@ TEST_F(PredictCli, MalformedInputIsOneLineAndExitTwo) {
       {box, "--model", model_file_, "--samples", "many"},
       {box, "--model", model_file_, "--top", "0"},
       {box, "--model", model_file_, "--nms-radius", "-1"},
+      {box, "--model", model_file_, "--tie-resolution", "0.5"},
+      {box, "--model", model_file_, "--tie-resolution", "nan"},
       {box, "--model", model_file_, "--up", "w"},
       {box, "--model", model_file_, "--unit", "furlong"},
       {box, "--model", model_file_, "--json", dir_.path("no/such/dir/out.json")},

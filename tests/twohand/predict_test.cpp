@@ -103,10 +103,18 @@ TEST(TwoHandPredict, ScoresEveryPairWithinReachAndFindsTheBruteForceBest) {
   EXPECT_GT(beyond, 0u);
   EXPECT_EQ(r.counts.pairs_degenerate, 0u);
   EXPECT_EQ(r.counts.pairs_scored, rows.size());
-  // With no suppression the top K are the K best pairs, ties by (i, j).
+  // With no suppression the top K are the K best pairs: probability in steps of the tie
+  // resolution, then the palms' midpoint nearer the centre of mass (the origin), then (i, j).
+  auto level = [&](std::size_t k) { return std::floor(p[k] / o.tie_resolution); };
+  auto lever = [&](std::size_t k) {
+    return static_cast<float>((0.5 * (s.points[ids[k].first] + s.points[ids[k].second])).squaredNorm());
+  };
   std::vector<std::size_t> order(p.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] > p[b]; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (level(a) != level(b)) return level(a) > level(b);
+    return lever(a) < lever(b);
+  });
   ASSERT_EQ(r.grasps.size(), 5u);
   for (std::size_t k = 0; k < 5; ++k) {
     EXPECT_EQ(r.grasps[k].probability, p[order[k]]) << k;

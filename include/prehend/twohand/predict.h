@@ -38,6 +38,9 @@ struct PredictOptions {
                                 // bounding-box diagonal (non-maximum suppression)
   double max_spread_m = 0.0;    // pairs further apart are skipped unscored; 0: max_grip_span_m()
   double min_size_m = 0.10;     // a bounding-box diagonal below this is too small for two hands
+  double tie_resolution = 1e-3; // probabilities in the same multiple of this are a tie, ranked
+                                // by the palms' midpoint's distance to the centre of mass
+                                // (nearer first); 0: only equal probabilities tie
   unsigned threads = 0;         // 0: all cores (features and predict_proba)
   std::size_t chunk_pairs = std::size_t{1} << 18;  // rows per predict_proba call
 };
@@ -96,8 +99,9 @@ struct TwoHandResult {
 /// Predicts the top K two-hand grasps on `mesh_canonical` (canonical frame, metres; `closed`
 /// says whether it bounds a solid, as geometry::repair found). Every ordered pair of distinct
 /// samples is a candidate; only pairs further apart than the reach bound and degenerate pairs
-/// are left unscored (counted). Ties in probability are broken by sample index, so the result
-/// is the same for a seed whatever the thread count. Throws InputError for an empty mesh, fewer
+/// are left unscored (counted). Ties in probability (within options.tie_resolution) go to the
+/// pair whose midpoint is nearer the centre of mass, then to the lower sample index, so the
+/// result is the same for a seed whatever the thread count. Throws InputError for an empty mesh, fewer
 /// than 2 samples or a bad option.
 TwoHandResult predict(const geometry::TriangleMesh& mesh_canonical, bool closed,
                       const learn::Classifier& classifier, const PredictOptions& options = {});

@@ -1,0 +1,41 @@
+// A model file to grasps (include/prehend/twohand/predict_model.h).
+#include "prehend/twohand/predict_model.h"
+
+#include "prehend/error.h"
+
+namespace prehend::twohand {
+
+ModelPrediction predict_model(const std::string& path, const io::ReadOptions& read,
+                              const geometry::Frame& frame,
+                              const geometry::CanonicalOptions& canonical,
+                              const learn::Classifier& classifier, const PredictOptions& options) {
+  ModelPrediction p;
+  p.model = io::read_model(path, read);
+  if (p.model.kind != io::ModelKind::Mesh)
+    throw InputError(path, "predict needs a triangle mesh, not a point cloud");
+  p.frame = frame;
+  p.closed = p.model.repair && p.model.repair->closed;
+  // Into the canonical frame, predict, and back: the one place results change frame and unit.
+  p.to_canonical = geometry::canonical_transform(
+      frame, geometry::bounding_box(p.model.mesh.vertices), canonical);
+  p.canonical = geometry::transformed(p.model.mesh, p.to_canonical);
+  p.in_canonical = predict(p.canonical, p.closed, classifier, options);
+  p.result = to_input_frame(p.in_canonical, p.to_canonical, p.model.metres_per_unit);
+  p.result.warnings.insert(p.result.warnings.begin(), p.model.warnings.begin(),
+                           p.model.warnings.end());
+  return p;
+}
+
+ReportContext report_context(const ModelPrediction& prediction, const std::string& classifier_name,
+                             const std::string& classifier_file) {
+  ReportContext context;
+  context.model_path = prediction.model.path;
+  context.unit = prediction.model.unit;
+  context.frame = prediction.frame;
+  context.classifier_name = classifier_name;
+  context.classifier_file = classifier_file;
+  context.triangles = prediction.model.mesh.num_triangles();
+  return context;
+}
+
+}  // namespace prehend::twohand
