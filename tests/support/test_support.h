@@ -56,16 +56,18 @@ struct CommandResult {
   std::string out, err;
 };
 
-/// Runs `argv` under `timeout 60` (so a hang fails the test instead of stalling it), with
-/// stdout and stderr captured through files in `scratch_dir`.
+/// Runs `argv` under `timeout <timeout_seconds>` (so a hang fails the test instead of stalling
+/// it), with stdout and stderr captured through files in `scratch_dir` (removed afterwards).
 inline CommandResult run_command(const std::vector<std::string>& argv,
-                                 const std::filesystem::path& scratch_dir) {
+                                 const std::filesystem::path& scratch_dir,
+                                 int timeout_seconds = 60) {
   static int counter = 0;
   const std::string stem = "cmd" + std::to_string(getpid()) + "_" + std::to_string(counter++);
   const std::filesystem::path out = scratch_dir / (stem + ".out");
   const std::filesystem::path err = scratch_dir / (stem + ".err");
-  std::vector<std::string> full = {"timeout", "60"};
+  std::vector<std::string> full = {"timeout", std::to_string(timeout_seconds)};
   full.insert(full.end(), argv.begin(), argv.end());
+  std::fflush(nullptr);  // the child must not write out the parent's pending output again
   const pid_t pid = fork();
   if (pid == 0) {
     std::FILE* o = std::freopen(out.c_str(), "w", stdout);
@@ -83,6 +85,9 @@ inline CommandResult run_command(const std::vector<std::string>& argv,
     result.exit_code = WEXITSTATUS(status);
   result.out = slurp(out);
   result.err = slurp(err);
+  std::error_code ec;
+  std::filesystem::remove(out, ec);
+  std::filesystem::remove(err, ec);
   return result;
 }
 

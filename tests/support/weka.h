@@ -11,9 +11,6 @@
 
 #include "support/test_support.h"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -60,40 +57,20 @@ struct RunResult {
   double wall_seconds = 0.0;
 };
 
-/// Runs `java -Xmx1g -cp weka.jar <classifier> <args...>` with a timeout, output captured
-/// through files in `scratch_dir`.
+/// Runs `java -Xmx1g -cp weka.jar <classifier> <args...>` through run_command (a timeout,
+/// output captured through files in `scratch_dir`), timing the whole run.
 inline RunResult run(const std::string& classifier, const std::vector<std::string>& args,
                      const std::filesystem::path& scratch_dir, int timeout_seconds = 600) {
-  static int counter = 0;
-  const std::string stem = "weka" + std::to_string(getpid()) + "_" + std::to_string(counter++);
-  const std::filesystem::path out = scratch_dir / (stem + ".out");
-  const std::filesystem::path err = scratch_dir / (stem + ".err");
-  std::vector<std::string> full = {"timeout", std::to_string(timeout_seconds), "java", "-Xmx1g",
-                                   "-cp",     kWekaJar,                        classifier};
+  std::vector<std::string> full = {"java", "-Xmx1g", "-cp", kWekaJar, classifier};
   full.insert(full.end(), args.begin(), args.end());
   const auto t0 = std::chrono::steady_clock::now();
-  std::fflush(nullptr);  // the child must not write out the parent's pending output again
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::FILE* o = std::freopen(out.c_str(), "w", stdout);
-    std::FILE* e = std::freopen(err.c_str(), "w", stderr);
-    if (!o || !e) _exit(127);
-    std::vector<char*> cargv;
-    for (std::string& a : full) cargv.push_back(a.data());
-    cargv.push_back(nullptr);
-    execvp(cargv[0], cargv.data());
-    _exit(127);
-  }
+  CommandResult r = run_command(full, scratch_dir, timeout_seconds);
   RunResult result;
-  int status = 0;
-  if (pid > 0 && waitpid(pid, &status, 0) == pid && WIFEXITED(status))
-    result.exit_code = WEXITSTATUS(status);
+  result.exit_code = r.exit_code;
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  result.out = slurp(out);
-  result.err = slurp(err);
-  std::filesystem::remove(out);
-  std::filesystem::remove(err);
+  result.out = std::move(r.out);
+  result.err = std::move(r.err);
   return result;
 }
 
