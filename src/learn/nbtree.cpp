@@ -163,13 +163,16 @@ class NBTreeBuilder {
     if (detail::weka_sm(n, o_.min_instances) || detail::weka_eq(n, dist[detail::majority(dist)]))
       return node;
 
-    // Each attribute's trial sorts the node's rows by it in place, as WEKA does; the split
-    // below partitions the rows in the order the last trial left them.
+    // Each attribute's trial sorts the node's rows by it in place, as WEKA does, twice
+    // (NBTreeSplit.buildClassifier, then its C45Split.buildClassifier) with WEKA's unstable
+    // quicksort, so rows with equal values end in WEKA's order; the split below partitions the
+    // rows in the order the last trial left them.
     std::vector<int> data = std::move(rows);
     int best = -1;
     double best_errors = global_errors, best_split = 0;
     for (Eigen::Index a = 0; a < X_.cols(); ++a) {
-      data = detail::sorted_by(X_, data, static_cast<int>(a));
+      data = detail::weka_sorted_by(X_, detail::weka_sorted_by(X_, data, static_cast<int>(a)),
+                                    static_cast<int>(a));
       double errors = 0, split = 0;
       if (trial_split(data, static_cast<int>(a), errors, split) && errors < best_errors) {
         best = static_cast<int>(a);

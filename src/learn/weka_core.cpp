@@ -113,6 +113,76 @@ std::vector<int> sorted_by(const Matrix& X, std::span<const int> rows, int att) 
   return out;
 }
 
+namespace {
+
+// The steps of weka.core.Utils' quicksort of index[] by v[index[]], read off its behaviour
+// in WEKA 3.6.14: swap two entries when the left one's value is larger; median of three
+// (left, centre, right) for the pivot; a partition whose scans stop on values equal to the
+// pivot; two and three entries sorted by conditional swaps.
+struct WekaQuickSort {
+  const std::vector<double>& v;
+  std::vector<int>& index;
+
+  double at(int i) const { return v[static_cast<std::size_t>(index[static_cast<std::size_t>(i)])]; }
+  void swap(int a, int b) { std::swap(index[static_cast<std::size_t>(a)], index[static_cast<std::size_t>(b)]); }
+  void conditional_swap(int a, int b) {
+    if (at(a) > at(b)) swap(a, b);
+  }
+  int partition(int l, int r, double pivot) {
+    --r;
+    for (;;) {
+      while (at(++l) < pivot) {
+      }
+      while (at(--r) > pivot) {
+      }
+      if (l >= r) return l;
+      swap(l, r);
+    }
+  }
+  void sort(int left, int right) {
+    switch (right - left) {
+      case 0:
+        return;
+      case 1:
+        conditional_swap(left, right);
+        return;
+      case 2:
+        conditional_swap(left, left + 1);
+        conditional_swap(left, right);
+        conditional_swap(left + 1, right);
+        return;
+      default: {
+        const int centre = (left + right) / 2;
+        conditional_swap(left, centre);
+        conditional_swap(left, right);
+        conditional_swap(centre, right);
+        swap(centre, right - 1);
+        const int middle = partition(left, right, at(right - 1));
+        swap(middle, right - 1);
+        sort(left, middle - 1);
+        sort(middle + 1, right);
+      }
+    }
+  }
+};
+
+}  // namespace
+
+std::vector<int> weka_sorted_by(const Matrix& X, std::span<const int> rows, int att) {
+  const int n = static_cast<int>(rows.size());
+  std::vector<double> values(rows.size());
+  std::vector<int> index(rows.size());
+  for (int i = 0; i < n; ++i) {
+    values[static_cast<std::size_t>(i)] = X(rows[static_cast<std::size_t>(i)], att);
+    index[static_cast<std::size_t>(i)] = i;
+  }
+  if (n > 1) WekaQuickSort{values, index}.sort(0, n - 1);
+  std::vector<int> out(rows.size());
+  for (int i = 0; i < n; ++i)
+    out[static_cast<std::size_t>(i)] = rows[static_cast<std::size_t>(index[static_cast<std::size_t>(i)])];
+  return out;
+}
+
 NumericSplit c45_numeric_split(const Matrix& X, std::span<const int> y,
                                std::span<const int> sorted_rows, int att, int min_obj,
                                bool mdl_correction) {

@@ -45,6 +45,11 @@ inline double num_incorrect(const ClassCounts& c) { return total(c) - c[majority
 /// `rows` sorted ascending by column `att` of X, ties kept in their order.
 std::vector<int> sorted_by(const Matrix& X, std::span<const int> rows, int att);
 
+/// `rows` in the order WEKA 3.6's Instances.sort(att) leaves them: Utils.sortWithNoMissingValues,
+/// a median-of-three quicksort on an index array, which is not stable, so rows with equal
+/// values come out in WEKA's order (no missing values here: the Classifier rejects them).
+std::vector<int> weka_sorted_by(const Matrix& X, std::span<const int> rows, int att);
+
 /// The best binary split of C45Split on numeric attribute `att`.
 struct NumericSplit {
   bool valid = false;      // false: no split with enough rows and positive corrected gain
