@@ -1,10 +1,9 @@
 // Our J48, NBTree and Bayes Net against WEKA 3.6's (Debian's weka.jar) on the same ARFF training
 // and test files: the F1 of class 1 ("good") must agree within 0.03 and J48's tree size within
-// 20 % (issue 5). The data is synthetic (tree_data.h); the figures are printed for
-// docs/learning-trees.md.
+// 20 % (issue 5). The data is the bundled SYNTHETIC crowd, exported and split 80/20 by row
+// (weka_crosscheck.h); the figures are printed for docs/learning-trees.md.
 #include "../../src/learn/factories.h"
-#include "learn/tree_data.h"
-#include "support/test_support.h"
+#include "learn/weka_crosscheck.h"
 #include "support/weka.h"
 
 #include <gtest/gtest.h>
@@ -16,42 +15,16 @@
 namespace prehend::test {
 namespace {
 
-class WekaTrees : public ::testing::Test {
+class WekaTrees : public WekaCrosscheck {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir("weka_trees_");
-    train_ = new learn::Dataset(synthetic_grasps(2400, 11));
-    test_ = new learn::Dataset(synthetic_grasps(600, 12));
-    write_test_arff(dir_->path("train.arff"), *train_);
-    write_test_arff(dir_->path("test.arff"), *test_);
-  }
-  static void TearDownTestSuite() {
-    delete dir_;
-    delete train_;
-    delete test_;
-  }
-
-  // Trains ours, evaluates WEKA's, prints both and checks the F1 difference.
-  weka::Evaluation compare(learn::Classifier& ours, const std::string& weka_class,
-                           const std::vector<std::string>& weka_options) {
-    ours.fit(train_->X, train_->y);
-    const ClassScores s = scores_of_good(ours.predict_proba(test_->X), test_->y);
-    const weka::Evaluation w = weka::evaluate(weka_class, weka_options, dir_->path("train.arff"),
-                                              dir_->path("test.arff"), dir_->dir());
-    std::printf("[crosscheck] %s: ours P %.4f R %.4f F1 %.4f | WEKA P %.4f R %.4f F1 %.4f\n",
-                ours.name().c_str(), s.precision, s.recall, s.f1, w.class1.precision,
-                w.class1.recall, w.class1.f_measure);
-    EXPECT_NEAR(s.f1, w.class1.f_measure, 0.03) << ours.name();
-    return w;
-  }
-
   // WEKA's per-row P(class 1) (printed with 3 decimals) against ours: the share of rows that
   // agree to 1e-3, which is 1 when the two build the same model.
-  double agreeing_rows(const learn::Classifier& ours, const std::string& weka_class,
-                       const std::vector<std::string>& weka_options) {
-    const std::vector<double> theirs = weka::probabilities(
-        weka_class, weka_options, dir_->path("train.arff"), dir_->path("test.arff"), dir_->dir());
-    const std::vector<double> mine = ours.predict_proba(test_->X);
+  static double agreeing_rows(const learn::Classifier& ours, const std::string& weka_class,
+                              const std::vector<std::string>& weka_options) {
+    const CrowdSplit& d = crowd();
+    const std::vector<double> theirs =
+        weka::probabilities(weka_class, weka_options, d.train_arff, d.test_arff, scratch().dir());
+    const std::vector<double> mine = ours.predict_proba(d.test.X);
     EXPECT_EQ(theirs.size(), mine.size());
     double agree = 0, max_diff = 0;
     for (std::size_t i = 0; i < std::min(theirs.size(), mine.size()); ++i) {
@@ -64,14 +37,7 @@ class WekaTrees : public ::testing::Test {
                 ours.name().c_str(), share, max_diff);
     return share;
   }
-
-  static TempDir* dir_;
-  static learn::Dataset* train_;
-  static learn::Dataset* test_;
 };
-TempDir* WekaTrees::dir_ = nullptr;
-learn::Dataset* WekaTrees::train_ = nullptr;
-learn::Dataset* WekaTrees::test_ = nullptr;
 
 TEST_F(WekaTrees, J48MatchesWekaF1AndTreeSize) {
   if (!weka::available()) GTEST_SKIP() << "java or weka.jar missing (scripts/install-deps)";
@@ -101,10 +67,10 @@ TEST_F(WekaTrees, BayesNetMatchesWekaF1AndStructure) {
   // puts them first. It prints the learnt network, which must be ours.
   const weka::RunResult explicit_run = weka::run(
       "weka.classifiers.bayes.BayesNet",
-      {"-t", dir_->path("train.arff"), "-T", dir_->path("test.arff"), "-D", "-Q",
+      {"-t", crowd().train_arff, "-T", crowd().test_arff, "-D", "-Q",
        "weka.classifiers.bayes.net.search.local.K2", "--", "-P", "1", "-S", "BAYES", "-E",
        "weka.classifiers.bayes.net.estimate.SimpleEstimator", "--", "-A", "0.5"},
-      dir_->dir());
+      scratch().dir());
   ASSERT_EQ(explicit_run.exit_code, 0) << explicit_run.err;
   // Those options are BayesNet's defaults, so the F1 and row checks use `-D` alone.
   auto ours = learn::make_bayes_net({});
