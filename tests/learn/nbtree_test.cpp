@@ -47,6 +47,33 @@ TEST(NBTree, RandomizeStratifyAndFoldsFollowWeka) {
   EXPECT_EQ(detail::java_test_fold(12, 5, 4), std::make_pair(10, 12));
 }
 
+TEST(NBTree, SortLeavesTiedRowsInWekasOrder) {
+  // Values with ties, rows 0..14. Reference orders: the row ids after weka.core.Instances.sort(0)
+  // once and twice (as NBTreeSplit and its C45Split sort), printed by WEKA 3.6.14 (Debian's
+  // weka.jar, OpenJDK 17) on exactly these values. A stable sort gives neither.
+  const std::vector<double> v = {3, 1, 2, 1, 3, 2, 1, 3, 2, 1, 2, 3, 0.5, 2, 1};
+  Matrix X(static_cast<Eigen::Index>(v.size()), 1);
+  for (std::size_t i = 0; i < v.size(); ++i) X(static_cast<Eigen::Index>(i), 0) = v[i];
+  std::vector<int> rows(v.size());
+  std::iota(rows.begin(), rows.end(), 0);
+  const std::vector<int> once = detail::weka_sorted_by(X, rows, 0);
+  EXPECT_EQ(once, (std::vector<int>{12, 14, 9, 3, 1, 6, 8, 5, 2, 13, 10, 7, 4, 11, 0}));
+  EXPECT_EQ(detail::weka_sorted_by(X, once, 0),
+            (std::vector<int>{12, 6, 1, 3, 9, 14, 10, 13, 5, 8, 2, 11, 7, 4, 0}));
+  // On any size: a permutation of the rows, ascending by value.
+  geometry::Random rng(5);
+  for (int n : {0, 1, 2, 3, 4, 7, 100, 1000}) {
+    Matrix Y(n, 1);
+    for (int i = 0; i < n; ++i) Y(i, 0) = static_cast<double>(rng.index(9));
+    std::vector<int> r(static_cast<std::size_t>(n));
+    std::iota(r.begin(), r.end(), 0);
+    std::vector<int> sorted = detail::weka_sorted_by(Y, r, 0);
+    for (int i = 1; i < n; ++i) EXPECT_LE(Y(sorted[i - 1], 0), Y(sorted[i], 0)) << n;
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(sorted, r) << n;
+  }
+}
+
 TEST(NBTree, FewRowsGiveOneNaiveBayesLeafWithLaplaceCounts) {
   // 20 rows of noise: fewer than 30 rows, so no split; MDL finds no cut in noise this small, so
   // every column is one bin and P(good) is the Laplace class prior (n1 + 1) / (n + 2).
