@@ -53,8 +53,8 @@ bench: build
 # on the bundled synthetic crowd; its evaluation reports go to docs/default-model-*.json.
 CROWD_DB ?= data/synthetic/crowd.db  # opened read-only in effect; SQLite may leave -wal/-shm beside it (ignored)
 default-model: build
-	@# The selection rule (--classifier best) picks random-forest (by-object precision 0.926 vs
-	@# XGBoost's 0.906, neither reaches 0.95), but its file is 6 MB and it scores 4M pairs in 34 s
+	@# The selection rule (--classifier best) picks random-forest (by-object precision 0.871 vs
+	@# XGBoost's 0.853, neither reaches 0.95), but its file is 6 MB and it scores 4M pairs in 34 s
 	@# here against XGBoost's 5 s: the bundled model is the runner-up, XGBoost (docs/learning.md).
 	$(BUILD)/bin/prehend train --db $(CROWD_DB) --classifier xgboost --seed 1 --out models/default.model.json
 	$(BUILD)/bin/prehend evaluate --db $(CROWD_DB) --protocol by-object --repeats 5 --seed 1 --no-analysis --json docs/default-model-by-object.json
