@@ -2,11 +2,12 @@
 // registered classifier, and WEKA 3.6's on the same SYNTHETIC data in the same run, as ratios
 // (issue 5). Data: tests/learn/tree_data.h, 2400 training rows, 6 features.
 // WEKA's training time is its own "Time taken to build model"; its scoring time is the wall
-// time of `-p 0` on 200 000 test rows minus that on one row (so the JVM start and training
-// cancel). Figures: docs/benchmarks.md.
+// time of `-p 0` from its saved model on 200 000 test rows minus that on one row (so the JVM
+// start and model loading cancel; bench/weka_bench.h). Figures: docs/benchmarks.md.
 #include "learn/tree_data.h"
 #include "prehend/learn/classifier.h"
 #include "support/weka.h"
+#include "weka_bench.h"
 
 #include <benchmark/benchmark.h>
 
@@ -24,19 +25,6 @@ const learn::Dataset& train_data() {
 const learn::Dataset& score_data() {
   static const learn::Dataset d = test::synthetic_grasps(200000, 12);
   return d;
-}
-
-const std::map<std::string, std::pair<std::string, std::vector<std::string>>>& weka_names() {
-  static const std::map<std::string, std::pair<std::string, std::vector<std::string>>> m = {
-      {"random-forest", {"weka.classifiers.trees.RandomForest", {"-I", "100", "-K", "0", "-S", "1"}}},
-      {"knn", {"weka.classifiers.lazy.IBk", {"-K", "1"}}},
-      {"j48", {"weka.classifiers.trees.J48", {"-C", "0.25", "-M", "2"}}},
-      {"nbtree", {"weka.classifiers.trees.NBTree", {}}},
-      {"bayes-net", {"weka.classifiers.bayes.BayesNet", {}}},
-      {"smo", {"weka.classifiers.functions.SMO", {"-M"}}},
-      {"mlp", {"weka.classifiers.functions.MultilayerPerceptron", {"-L", "0.3", "-M", "0.2", "-N", "500"}}},
-  };
-  return m;
 }
 
 double seconds(std::chrono::steady_clock::time_point t0) {
@@ -65,8 +53,6 @@ void BM_Classifier(benchmark::State& state, const std::string& name) {
   state.counters["train_s"] = fit_s;
   state.counters["rows/s_1t"] = rows_per_s[1];
   state.counters["rows/s_2t"] = rows_per_s[2];
-  const auto w = weka_names().find(name);
-  if (w == weka_names().end() || !test::weka::available()) return;
   static test::TempDir* dir = nullptr;
   if (!dir) {
     dir = new test::TempDir("prehend_learn_bench_");
@@ -77,18 +63,15 @@ void BM_Classifier(benchmark::State& state, const std::string& name) {
     one.y.resize(1);
     test::write_test_arff(dir->path("one.arff"), one);
   }
-  const auto e = test::weka::evaluate(w->second.first, w->second.second, dir->path("train.arff"),
-                                      dir->path("one.arff"), dir->dir());
-  double wall_big = 0, wall_one = 0;
-  test::weka::probabilities(w->second.first, w->second.second, dir->path("train.arff"),
-                            dir->path("score.arff"), dir->dir(), &wall_big);
-  test::weka::probabilities(w->second.first, w->second.second, dir->path("train.arff"),
-                            dir->path("one.arff"), dir->dir(), &wall_one);
-  const double weka_rows_per_s = static_cast<double>(score.X.rows() - 1) / std::max(1e-3, wall_big - wall_one);
-  state.counters["weka_train_s"] = e.build_seconds;
-  state.counters["weka_rows/s"] = weka_rows_per_s;
-  state.counters["train_x_faster"] = e.build_seconds / std::max(1e-6, fit_s);
-  state.counters["score_x_faster_1t"] = rows_per_s[1] / weka_rows_per_s;
+  const auto w = bench::weka_figures(name, dir->path("train.arff"), dir->path("score.arff"),
+                                     static_cast<double>(score.X.rows()), dir->path("one.arff"),
+                                     dir->dir());
+  if (!w) return;
+  state.counters["weka_train_s"] = w->train_seconds;
+  state.counters["weka_rows/s"] = w->rows_per_s;
+  state.counters["train_x_faster"] = w->train_seconds / std::max(1e-6, fit_s);
+  state.counters["score_x_faster_1t"] = rows_per_s[1] / w->rows_per_s;
+  state.counters["score_x_faster_2t"] = rows_per_s[2] / w->rows_per_s;
 }
 
 const int registered = [] {

@@ -3,8 +3,9 @@
 // pairs, all within reach, for every registered classifier and for the bundled default model
 // (models/default.model.json, when present); next to WEKA 3.6 scoring the same pairs with the
 // same kind of model in the same run. WEKA on 4M rows is heavy, so it scores a fixed subset:
-// the first 200,000 of those pairs (ARFF, `-p 0 -distribution`), and its per-row rate is the
-// wall-time difference between that and a one-row run (JVM start and training cancel).
+// the first 200,000 of those pairs (ARFF, `-p 0 -distribution`) with a model it trained and
+// saved once, and its per-row rate is the wall-time difference between that and a one-row run
+// (JVM start and model loading cancel).
 // Classifiers are trained on a SYNTHETIC rule-labelled set of 2400 box pairs
 // (tests/twohand/twohand_test_util.h); the default model is the file as bundled. Figures:
 // docs/benchmarks.md and docs/predict.md.
@@ -14,6 +15,7 @@
 #include "prehend/learn/model_file.h"
 #include "prehend/twohand/predict.h"
 #include "support/weka.h"
+#include "weka_bench.h"
 #include "twohand/twohand_test_util.h"
 
 #include <benchmark/benchmark.h>
@@ -73,26 +75,11 @@ const learn::Dataset& weka_pairs() {
   return d;
 }
 
-const std::map<std::string, std::pair<std::string, std::vector<std::string>>>& weka_names() {
-  static const std::map<std::string, std::pair<std::string, std::vector<std::string>>> m = {
-      {"random-forest", {"weka.classifiers.trees.RandomForest", {"-I", "100", "-K", "0", "-S", "1"}}},
-      {"knn", {"weka.classifiers.lazy.IBk", {"-K", "1"}}},
-      {"j48", {"weka.classifiers.trees.J48", {"-C", "0.25", "-M", "2"}}},
-      {"nbtree", {"weka.classifiers.trees.NBTree", {}}},
-      {"bayes-net", {"weka.classifiers.bayes.BayesNet", {}}},
-      {"smo", {"weka.classifiers.functions.SMO", {"-M"}}},
-      {"mlp", {"weka.classifiers.functions.MultilayerPerceptron", {"-L", "0.3", "-M", "0.2", "-N", "500"}}},
-  };
-  return m;
-}
-
-// WEKA's rows/s for `kind` on the weka_pairs subset, measured once per kind; 0 when WEKA is
-// missing or has no such classifier.
+// WEKA's rows/s for `kind` on the weka_pairs subset (bench/weka_bench.h), measured once per
+// kind; 0 when WEKA is missing or has no such classifier.
 double weka_rows_per_s(const std::string& kind) {
   static std::map<std::string, double> cache;
   if (const auto it = cache.find(kind); it != cache.end()) return it->second;
-  const auto w = weka_names().find(kind);
-  if (w == weka_names().end() || !test::weka::available()) return cache[kind] = 0.0;
   static test::TempDir* dir = nullptr;
   if (!dir) {
     dir = new test::TempDir("prehend_predict_bench_");
@@ -103,12 +90,9 @@ double weka_rows_per_s(const std::string& kind) {
     one.y.resize(1);
     test::write_test_arff(dir->path("one.arff"), one);
   }
-  double wall_big = 0, wall_one = 0;
-  test::weka::probabilities(w->second.first, w->second.second, dir->path("train.arff"),
-                            dir->path("pairs.arff"), dir->dir(), &wall_big);
-  test::weka::probabilities(w->second.first, w->second.second, dir->path("train.arff"),
-                            dir->path("one.arff"), dir->dir(), &wall_one);
-  return cache[kind] = static_cast<double>(kWekaRows - 1) / std::max(1e-3, wall_big - wall_one);
+  const auto f = bench::weka_figures(kind, dir->path("train.arff"), dir->path("pairs.arff"),
+                                     static_cast<double>(kWekaRows), dir->path("one.arff"), dir->dir());
+  return cache[kind] = f ? f->rows_per_s : 0.0;
 }
 
 void run_predict(benchmark::State& state, const learn::Classifier& classifier, const std::string& kind) {
@@ -131,8 +115,9 @@ void run_predict(benchmark::State& state, const learn::Classifier& classifier, c
 }
 
 void BM_Predict(benchmark::State& state, const std::string& name) {
-  static std::map<std::string, std::unique_ptr<learn::Classifier>> trained;
-  auto& c = trained[name];
+  // Never destroyed: XGBoost tears its global state down at exit before static destructors run.
+  static auto* trained = new std::map<std::string, std::unique_ptr<learn::Classifier>>;
+  auto& c = (*trained)[name];
   if (!c) {
     c = learn::make_classifier(name);
     c->fit(train_data().X, train_data().y);
