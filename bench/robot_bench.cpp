@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <numeric>
 #include <vector>
@@ -36,11 +37,30 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-const std::vector<CollectedConfiguration>& collected() {
-  // The catalogue parts with a handle x 40 DPSO seeds, each configured by Eq. 7; the successful
-  // ones.
-  static const std::vector<CollectedConfiguration> c =
-      collect_configurations(parts(), 40, options(), 0);
+// The studies' parts: every object of the first 40 of the catalogue (seed 1) with a handle, i.e.
+// two objects of each of the 12 families that have one.
+const std::vector<GraspablePart>& study_parts() {
+  static const std::vector<GraspablePart> p = robot::test::catalogue_parts(40);
+  return p;
+}
+
+constexpr int kSeedsPerPart = 16;
+
+const ConfigurationCollection& collection() {
+  // The study parts x 16 seeds, each with up to 4 DPSO runs until Eq. 7 configures a triplet
+  // not collected before on that part; the successful configurations.
+  static const ConfigurationCollection c = [] {
+    ConfigurationCollection r = collect_configurations(study_parts(), kSeedsPerPart, options(), 0);
+    std::vector<int> per_part(study_parts().size(), 0);
+    for (const auto& x : r.configurations) ++per_part[x.part];
+    std::printf("collection: %zu parts x %d seeds: %ld DPSO runs, %ld found a triplet, %ld of them"
+                " duplicates, %ld configured\n",
+                study_parts().size(), kSeedsPerPart, r.searches, r.found, r.duplicates, r.configured);
+    for (std::size_t i = 0; i < per_part.size(); ++i)
+      std::printf("  %-16s %4zu graspable points: %2d configurations\n", study_parts()[i].name.c_str(),
+                  study_parts()[i].graspable.size(), per_part[i]);
+    return r;
+  }();
   return c;
 }
 
@@ -92,9 +112,8 @@ void BM_HandConfiguration(benchmark::State& state) {
 BENCHMARK(BM_HandConfiguration)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_ElmPrediction(benchmark::State& state) {
-  const auto& c = collected();
   std::vector<WristSample> samples;
-  for (const auto& x : c) samples.push_back(x.sample);
+  for (const auto& x : collection().configurations) samples.push_back(x.sample);
   const WristPositionElm elm = WristPositionElm::fit(samples);
   std::size_t i = 0;
   for (auto _ : state) {
@@ -150,11 +169,11 @@ void BM_StudyDpsoVsExhaustive(benchmark::State& state) {
 }
 BENCHMARK(BM_StudyDpsoVsExhaustive)->Iterations(1)->Unit(benchmark::kSecond);
 
-// plan_hand (DPSO + Eq. 7, up to 4 DPSO attempts) on every part with 5 seeds.
+// plan_hand (DPSO + Eq. 7, up to 4 DPSO attempts) on every study part with 5 seeds.
 void BM_StudyHandSuccess(benchmark::State& state) {
   for (auto _ : state) {
     int runs = 0, found = 0, success = 0;
-    for (const GraspablePart& part : parts()) {
+    for (const GraspablePart& part : study_parts()) {
       int part_success = 0;
       for (std::uint64_t seed = 1; seed <= 5; ++seed) {
         PlanHandOptions o = options();
@@ -165,51 +184,75 @@ void BM_StudyHandSuccess(benchmark::State& state) {
         success += p.success;
         part_success += p.success;
       }
-      std::printf("  %-14s %4zu graspable points: %d of 5 plans succeed\n", part.name.c_str(),
+      std::printf("  %-16s %4zu graspable points: %d of 5 plans succeed\n", part.name.c_str(),
                   part.graspable.size(), part_success);
     }
     std::printf("hand study: %d plans on %zu parts, triplet found %d, hand configured %d\n", runs,
-                parts().size(), found, success);
+                study_parts().size(), found, success);
     state.counters["plans"] = runs;
     state.counters["success_rate"] = static_cast<double>(success) / runs;
   }
 }
 BENCHMARK(BM_StudyHandSuccess)->Iterations(1)->Unit(benchmark::kSecond);
 
-// Seed 001's Table 2: train on 60, 120, 180 configurations, test on the same 20 others.
+double mean(const std::vector<double>& v) {
+  return v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+double sd(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  const double m = mean(v);
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+// Seed 001's Table 2: train on 60, 120, 180 configurations, test on 20 others. Repeated over 5
+// splits of the collection (shuffle seeds 11-15; the ELM's hidden layer seeded with the split).
 void BM_StudyElmTable2(benchmark::State& state) {
+  constexpr int kSplits = 5;
   for (auto _ : state) {
-    std::vector<CollectedConfiguration> c = collected();
-    geometry::Random rng(11);
-    for (std::size_t i = c.size(); i > 1; --i) std::swap(c[i - 1], c[rng.index(i)]);
-    std::printf("ELM study: %zu successful configurations collected\n", c.size());
-    if (c.size() < 200) {
+    const std::vector<CollectedConfiguration>& all = collection().configurations;
+    std::printf("ELM study: %zu successful configurations collected\n", all.size());
+    if (all.size() < 200) {
       state.SkipWithError("fewer than 200 configurations");
       break;
     }
-    const std::vector<CollectedConfiguration> test(c.begin(), c.begin() + 20);
     for (bool centred : {true, false}) {
       for (int n : {60, 120, 180}) {
-        std::vector<WristSample> train;
-        for (int i = 0; i < n; ++i) train.push_back(c[20 + i].sample);
-        WristElmOptions eo;
-        eo.centred = centred;
-        const WristPositionElm elm = WristPositionElm::fit(train, eo);
-        double error = 0;
-        int grasp = 0;
-        for (const CollectedConfiguration& t : test) {
-          const Vec3 p = elm.predict(t.sample.orientation, t.sample.contacts);
-          error += (p - t.sample.wrist_position_m).norm();
-          const GraspablePart& part = parts()[t.part];
-          const HandConfiguration f =
-              configure_fingers(p, t.sample.orientation, t.sample.contacts, {0, 1, 2}, part.cloud_m,
-                                options().hand);
-          grasp += f.success;
+        std::vector<double> errors, grasps;
+        for (int split = 0; split < kSplits; ++split) {
+          std::vector<CollectedConfiguration> c = all;
+          geometry::Random rng(11 + static_cast<std::uint64_t>(split));
+          for (std::size_t i = c.size(); i > 1; --i) std::swap(c[i - 1], c[rng.index(i)]);
+          std::vector<WristSample> train;
+          for (int i = 0; i < n; ++i) train.push_back(c[20 + i].sample);
+          WristElmOptions eo;
+          eo.centred = centred;
+          eo.elm.seed = 1 + static_cast<std::uint64_t>(split);
+          const WristPositionElm elm = WristPositionElm::fit(train, eo);
+          double error = 0;
+          int grasp = 0;
+          for (int i = 0; i < 20; ++i) {
+            const CollectedConfiguration& t = c[i];
+            const Vec3 p = elm.predict(t.sample.orientation, t.sample.contacts);
+            error += (p - t.sample.wrist_position_m).norm();
+            const HandConfiguration f =
+                configure_fingers(p, t.sample.orientation, t.sample.contacts, {0, 1, 2},
+                                  study_parts()[t.part].cloud_m, options().hand);
+            grasp += f.success;
+          }
+          errors.push_back(error / 20);
+          grasps.push_back(grasp);
+          std::printf("  %s inputs, %3d training, split %d: mean wrist error %.4f m, %d of 20 still"
+                      " grasp\n", centred ? "centred " : "absolute", n, split, error / 20, grasp);
         }
-        std::printf("  %s inputs, %3d training: mean wrist error %.4f m, %d of 20 still grasp\n",
-                    centred ? "centred " : "absolute", n, error / 20, grasp);
-        state.counters[std::string(centred ? "c" : "a") + std::to_string(n) + "_error_m"] = error / 20;
-        state.counters[std::string(centred ? "c" : "a") + std::to_string(n) + "_grasp"] = grasp;
+        std::printf("%s inputs, %3d training: mean wrist error %.4f +- %.4f m, still grasp %.1f +- "
+                    "%.1f of 20 (%d splits, mean +- sd)\n",
+                    centred ? "centred " : "absolute", n, mean(errors), sd(errors), mean(grasps),
+                    sd(grasps), kSplits);
+        const std::string key = std::string(centred ? "c" : "a") + std::to_string(n);
+        state.counters[key + "_error_m"] = mean(errors);
+        state.counters[key + "_grasp"] = mean(grasps);
       }
     }
   }

@@ -4,6 +4,7 @@
 #include "prehend/geometry/parallel.h"
 
 #include <algorithm>
+#include <set>
 #include <string>
 
 namespace prehend::robot {
@@ -62,37 +63,63 @@ HandPlan plan_hand(std::span<const Contact> graspable, std::span<const Vec3> clo
   return best;
 }
 
-std::vector<CollectedConfiguration> collect_configurations(std::span<const GraspablePart> parts,
-                                                           int per_part,
-                                                           const PlanHandOptions& options,
-                                                           unsigned threads) {
+ConfigurationCollection collect_configurations(std::span<const GraspablePart> parts, int per_part,
+                                               const PlanHandOptions& options, unsigned threads) {
   const PlanHandOptions o = resolved(options);
-  std::vector<std::vector<CollectedConfiguration>> per(parts.size());
+  const int attempts = std::max(1, o.attempts);
+  std::vector<ConfigurationCollection> per(parts.size());
   geometry::parallel_for(parts.size(), threads, 1, [&](std::size_t begin, std::size_t end, unsigned) {
     for (std::size_t p = begin; p < end; ++p) {
       const GraspablePart& part = parts[p];
+      ConfigurationCollection& out = per[p];
       if (part.graspable.size() < 3 || part.cloud_m.empty()) continue;
+      std::set<TripletIndex> seen;  // sorted triplets already collected on this part
       for (int i = 0; i < per_part; ++i) {
-        TripletSearchOptions s = o.search;
-        s.seed = o.search.seed * 1000003ULL + p * 7919ULL + static_cast<std::uint64_t>(i);
-        const TripletSearchResult r = dpso_triplet_search(part.graspable, s);
-        if (!r.found()) continue;
-        Triplet c;
-        for (int k = 0; k < 3; ++k) c[k] = part.graspable[r.best[k]];
-        const HandConfiguration h = configure_hand(c, part.cloud_m, o.hand);
-        if (!h.success) continue;
-        CollectedConfiguration cc;
-        cc.part = static_cast<int>(p);
-        cc.hand = h;
-        cc.sample.orientation = h.pose.orientation;
-        cc.sample.wrist_position_m = h.pose.wrist_position_m;
-        for (int k = 0; k < 3; ++k) cc.sample.contacts[k] = c[h.contact_of_finger[k]];
-        per[p].push_back(cc);
+        ++out.seeds;
+        for (int a = 0; a < attempts; ++a) {
+          TripletSearchOptions s = o.search;
+          s.seed = o.search.seed * 1000003ULL + p * 7919ULL +
+                   static_cast<std::uint64_t>(i) * static_cast<std::uint64_t>(attempts) +
+                   static_cast<std::uint64_t>(a);
+          const TripletSearchResult r = dpso_triplet_search(part.graspable, s);
+          ++out.searches;
+          if (!r.found()) continue;
+          ++out.found;
+          TripletIndex key = r.best;
+          std::sort(key.begin(), key.end());
+          if (seen.count(key)) {
+            ++out.duplicates;
+            continue;
+          }
+          Triplet c;
+          for (int k = 0; k < 3; ++k) c[k] = part.graspable[r.best[k]];
+          const HandConfiguration h = configure_hand(c, part.cloud_m, o.hand);
+          if (!h.success) continue;
+          seen.insert(key);
+          ++out.configured;
+          CollectedConfiguration cc;
+          cc.part = static_cast<int>(p);
+          cc.triplet = r.best;
+          cc.hand = h;
+          cc.sample.orientation = h.pose.orientation;
+          cc.sample.wrist_position_m = h.pose.wrist_position_m;
+          for (int k = 0; k < 3; ++k) cc.sample.contacts[k] = c[h.contact_of_finger[k]];
+          out.configurations.push_back(cc);
+          break;
+        }
       }
     }
   });
-  std::vector<CollectedConfiguration> all;
-  for (auto& v : per) all.insert(all.end(), v.begin(), v.end());
+  ConfigurationCollection all;
+  for (ConfigurationCollection& c : per) {
+    all.configurations.insert(all.configurations.end(), c.configurations.begin(),
+                              c.configurations.end());
+    all.seeds += c.seeds;
+    all.searches += c.searches;
+    all.found += c.found;
+    all.duplicates += c.duplicates;
+    all.configured += c.configured;
+  }
   return all;
 }
 

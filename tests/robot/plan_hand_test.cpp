@@ -17,6 +17,8 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <set>
+#include <utility>
 
 namespace prehend::robot {
 namespace {
@@ -73,19 +75,60 @@ TEST(PlanHand, CollectsSuccessfulConfigurations) {
     parts[i] = {"cylinder" + std::to_string(i), c.graspable, c.cloud};
   }
   PlanHandOptions o;
-  const auto one = collect_configurations(parts, 3, o, 1);
-  const auto two = collect_configurations(parts, 3, o, 2);
+  const ConfigurationCollection a = collect_configurations(parts, 3, o, 1);
+  const ConfigurationCollection b = collect_configurations(parts, 3, o, 2);
+  const auto& one = a.configurations;
+  const auto& two = b.configurations;
   ASSERT_EQ(one.size(), two.size());
   EXPECT_GE(one.size(), 3u);
+  // The counts add up: one configuration per seed at most, up to `attempts` searches per seed.
+  EXPECT_EQ(a.seeds, 6);
+  EXPECT_EQ(a.configured, static_cast<long>(one.size()));
+  EXPECT_LE(a.configured, a.seeds);
+  EXPECT_GE(a.searches, a.seeds);
+  EXPECT_LE(a.searches, a.seeds * o.attempts);
+  EXPECT_LE(a.configured + a.duplicates, a.found);
+  EXPECT_EQ(a.searches, b.searches);
+  EXPECT_EQ(a.duplicates, b.duplicates);
+  std::set<std::pair<int, TripletIndex>> distinct;
   for (std::size_t i = 0; i < one.size(); ++i) {
     EXPECT_EQ(one[i].part, two[i].part);
+    EXPECT_EQ(one[i].triplet, two[i].triplet);
     EXPECT_EQ(one[i].sample.wrist_position_m, two[i].sample.wrist_position_m);
     EXPECT_TRUE(one[i].hand.success);
-    // Contacts are stored in finger order: finger k's tip is at contact k.
+    // Contacts are stored in finger order: finger k's tip is at contact k, one of the triplet's.
     const auto tips = fingertips(o.hand.hand, one[i].hand.pose);
-    for (int k = 0; k < 3; ++k)
+    const auto& graspable = parts[one[i].part].graspable;
+    for (int k = 0; k < 3; ++k) {
       EXPECT_LE((tips[k] - one[i].sample.contacts[k].position_m).norm(), o.hand.tip_tolerance_m);
+      const Vec3 contact = graspable[one[i].triplet[one[i].hand.contact_of_finger[k]]].position_m;
+      EXPECT_EQ(one[i].sample.contacts[k].position_m, contact);
+    }
+    // No triplet is collected twice on a part.
+    TripletIndex key = one[i].triplet;
+    std::sort(key.begin(), key.end());
+    EXPECT_TRUE(distinct.insert({one[i].part, key}).second) << "configuration " << i;
   }
+}
+
+// Three graspable points only (120 degrees apart near the top of the cylinder): the one
+// triplet is collected once, and every later DPSO run that finds it again counts as a duplicate.
+TEST(PlanHand, CollectsATripletOnce) {
+  const Cylinder c = cylinder(1);
+  GraspablePart part{"three points", {}, c.cloud};
+  for (int k = 0; k < 3; ++k) {
+    const double t = 2 * std::numbers::pi * k / 3 + 0.3;
+    const Vec3 n(std::cos(t), std::sin(t), 0);
+    part.graspable.push_back({0.03 * n + Vec3(0, 0, 0.045), n});
+  }
+  PlanHandOptions o;
+  o.attempts = 2;
+  const ConfigurationCollection r = collect_configurations(std::span(&part, 1), 3, o);
+  ASSERT_EQ(r.configurations.size(), 1u);
+  EXPECT_EQ(r.seeds, 3);
+  EXPECT_EQ(r.searches, 1 + 2 * 2);  // the first seed succeeds at once, the others try twice
+  EXPECT_EQ(r.found, 5);
+  EXPECT_EQ(r.duplicates, 4);
 }
 
 TEST(PlanHand, TooFewPointsIsAnInputError) {

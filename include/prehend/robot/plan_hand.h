@@ -52,17 +52,30 @@ struct GraspablePart {
 /// One collected configuration: which part, the ELM sample, and the plan it came from.
 struct CollectedConfiguration {
   int part = 0;
+  TripletIndex triplet{0, 0, 0};  // indices into the part's graspable points
   WristSample sample;  // contacts ordered by finger (F1, F2, F3)
   HandConfiguration hand;
 };
 
-/// Seed 001's collection for the ELM: on each part, DPSO runs from `per_part` seeds (the seed's
-/// initial triplets from different regions of the part), each configured by Eq. 7; successful
-/// configurations are kept. Parts are planned in parallel (geometry::parallel_for, `threads`),
-/// the result does not depend on the thread count.
-std::vector<CollectedConfiguration> collect_configurations(std::span<const GraspablePart> parts,
-                                                           int per_part,
-                                                           const PlanHandOptions& options,
-                                                           unsigned threads = 1);
+/// The collection and what it cost.
+struct ConfigurationCollection {
+  std::vector<CollectedConfiguration> configurations;  // by part, then by seed
+  long seeds = 0;       // parts x per_part
+  long searches = 0;    // DPSO runs
+  long found = 0;       // DPSO runs whose best triplet is in force closure with the hand's area
+  long duplicates = 0;  // of those, triplets already collected on the same part (not configured)
+  long configured = 0;  // Eq. 7 solves that succeeded (= configurations.size())
+};
+
+/// Seed 001's collection for the ELM: on each part, `per_part` seeds (the seed's initial
+/// triplets from different regions of the part); for each, like plan_hand, up to
+/// `options.attempts` DPSO runs (distinct generator seeds) until one gives a triplet not yet
+/// collected on that part that Eq. 7 configures successfully. A triplet found again (same
+/// three points, any order) is skipped without solving, so no configuration appears twice.
+/// Parts are planned in parallel (geometry::parallel_for, `threads`); the result does not depend
+/// on the thread count.
+ConfigurationCollection collect_configurations(std::span<const GraspablePart> parts, int per_part,
+                                               const PlanHandOptions& options,
+                                               unsigned threads = 1);
 
 }  // namespace prehend::robot
