@@ -217,6 +217,75 @@ void BM_StudyElmTable2(benchmark::State& state) {
       state.SkipWithError("fewer than 200 configurations");
       break;
     }
+    // Reference without learning: the training wrists' mean offset from the contacts' centroid
+    // in the hand frame, o = mean R^T (p - c), predicted as c + R o.
+    auto offset_baseline = [](const std::vector<CollectedConfiguration>& c, int n) {
+      Vec3 o = Vec3::Zero();
+      for (int i = 0; i < n; ++i) {
+        const WristSample& s = c[20 + i].sample;
+        const Vec3 centroid = (s.contacts[0].position_m + s.contacts[1].position_m +
+                               s.contacts[2].position_m) / 3;
+        o += s.orientation.conjugate() * (s.wrist_position_m - centroid);
+      }
+      return Vec3(o / n);
+    };
+    for (int n : {60, 120, 180}) {
+      std::vector<double> errors, grasps;
+      for (int split = 0; split < kSplits; ++split) {
+        std::vector<CollectedConfiguration> c = all;
+        geometry::Random rng(11 + static_cast<std::uint64_t>(split));
+        for (std::size_t i = c.size(); i > 1; --i) std::swap(c[i - 1], c[rng.index(i)]);
+        const Vec3 o = offset_baseline(c, n);
+        double error = 0;
+        int grasp = 0;
+        for (int i = 0; i < 20; ++i) {
+          const WristSample& t = c[i].sample;
+          const Vec3 centroid = (t.contacts[0].position_m + t.contacts[1].position_m +
+                                 t.contacts[2].position_m) / 3;
+          const Vec3 p = centroid + t.orientation * o;
+          error += (p - t.wrist_position_m).norm();
+          grasp += configure_fingers(p, t.orientation, t.contacts, {0, 1, 2},
+                                     study_parts()[c[i].part].cloud_m, options().hand)
+                       .success;
+        }
+        errors.push_back(error / 20);
+        grasps.push_back(grasp);
+      }
+      std::printf("offset baseline, %3d training: mean wrist error %.4f +- %.4f m, still grasp "
+                  "%.1f +- %.1f of 20 (%d splits)\n",
+                  n, mean(errors), sd(errors), mean(grasps), sd(grasps), kSplits);
+      state.counters["b" + std::to_string(n) + "_error_m"] = mean(errors);
+    }
+    // The ELM's size with 180 training configurations (centred inputs), other settings default.
+    for (int hidden : {10, 20, 80, 160}) {
+      std::vector<double> errors, grasps;
+      for (int split = 0; split < kSplits; ++split) {
+        std::vector<CollectedConfiguration> c = all;
+        geometry::Random rng(11 + static_cast<std::uint64_t>(split));
+        for (std::size_t i = c.size(); i > 1; --i) std::swap(c[i - 1], c[rng.index(i)]);
+        std::vector<WristSample> train;
+        for (int i = 0; i < 180; ++i) train.push_back(c[20 + i].sample);
+        WristElmOptions eo;
+        eo.elm.hidden_nodes = hidden;
+        eo.elm.seed = 1 + static_cast<std::uint64_t>(split);
+        const WristPositionElm elm = WristPositionElm::fit(train, eo);
+        double error = 0;
+        int grasp = 0;
+        for (int i = 0; i < 20; ++i) {
+          const WristSample& t = c[i].sample;
+          const Vec3 p = elm.predict(t.orientation, t.contacts);
+          error += (p - t.wrist_position_m).norm();
+          grasp += configure_fingers(p, t.orientation, t.contacts, {0, 1, 2},
+                                     study_parts()[c[i].part].cloud_m, options().hand)
+                       .success;
+        }
+        errors.push_back(error / 20);
+        grasps.push_back(grasp);
+      }
+      std::printf("centred  inputs, 180 training, L = %3d: mean wrist error %.4f +- %.4f m, still "
+                  "grasp %.1f +- %.1f of 20 (%d splits)\n",
+                  hidden, mean(errors), sd(errors), mean(grasps), sd(grasps), kSplits);
+    }
     for (bool centred : {true, false}) {
       for (int n : {60, 120, 180}) {
         std::vector<double> errors, grasps;
