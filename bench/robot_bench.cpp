@@ -286,7 +286,13 @@ void BM_StudyElmTable2(benchmark::State& state) {
                   "grasp %.1f +- %.1f of 20 (%d splits)\n",
                   hidden, mean(errors), sd(errors), mean(grasps), sd(grasps), kSplits);
     }
-    for (bool centred : {true, false}) {
+    struct Inputs {
+      const char* name;
+      const char* key;
+      bool centred, hand_frame;
+    };
+    for (const Inputs& in : {Inputs{"centred ", "c", true, false}, Inputs{"absolute", "a", false, false},
+                             Inputs{"hand fr.", "h", true, true}}) {
       for (int n : {60, 120, 180}) {
         std::vector<double> errors, grasps;
         for (int split = 0; split < kSplits; ++split) {
@@ -296,7 +302,8 @@ void BM_StudyElmTable2(benchmark::State& state) {
           std::vector<WristSample> train;
           for (int i = 0; i < n; ++i) train.push_back(c[20 + i].sample);
           WristElmOptions eo;
-          eo.centred = centred;
+          eo.centred = in.centred;
+          eo.hand_frame = in.hand_frame;
           eo.elm.seed = 1 + static_cast<std::uint64_t>(split);
           const WristPositionElm elm = WristPositionElm::fit(train, eo);
           double error = 0;
@@ -313,13 +320,13 @@ void BM_StudyElmTable2(benchmark::State& state) {
           errors.push_back(error / 20);
           grasps.push_back(grasp);
           std::printf("  %s inputs, %3d training, split %d: mean wrist error %.4f m, %d of 20 still"
-                      " grasp\n", centred ? "centred " : "absolute", n, split, error / 20, grasp);
+                      " grasp\n", in.name, n, split, error / 20, grasp);
         }
         std::printf("%s inputs, %3d training: mean wrist error %.4f +- %.4f m, still grasp %.1f +- "
                     "%.1f of 20 (%d splits, mean +- sd)\n",
-                    centred ? "centred " : "absolute", n, mean(errors), sd(errors), mean(grasps),
+                    in.name, n, mean(errors), sd(errors), mean(grasps),
                     sd(grasps), kSplits);
-        const std::string key = std::string(centred ? "c" : "a") + std::to_string(n);
+        const std::string key = std::string(in.key) + std::to_string(n);
         state.counters[key + "_error_m"] = mean(errors);
         state.counters[key + "_grasp"] = mean(grasps);
       }

@@ -10,12 +10,17 @@
 namespace prehend::robot {
 namespace {
 
+// The rotation matrix's 9 entries, then the contacts relative to `origin`, in the object frame
+// or (hand_frame) rotated into the hand frame.
 Eigen::Matrix<double, 1, 18> features(const Eigen::Quaterniond& orientation, const Triplet& c,
-                                      const Vec3& origin) {
+                                      const Vec3& origin, bool hand_frame) {
   const Eigen::Matrix3d r = orientation.normalized().toRotationMatrix();
   Eigen::Matrix<double, 1, 18> f;
   for (int i = 0; i < 9; ++i) f(i) = r(i % 3, i / 3);
-  for (int k = 0; k < 3; ++k) f.segment<3>(9 + 3 * k) = (c[k].position_m - origin).transpose();
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 d = c[k].position_m - origin;
+    f.segment<3>(9 + 3 * k) = (hand_frame ? Vec3(r.transpose() * d) : d).transpose();
+  }
   return f;
 }
 
@@ -74,8 +79,10 @@ WristPositionElm WristPositionElm::fit(std::span<const WristSample> samples,
   Eigen::MatrixXd x(samples.size(), 18), y(samples.size(), 3);
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const Vec3 origin = options.centred ? centroid(samples[i].contacts) : Vec3::Zero();
-    x.row(i) = features(samples[i].orientation, samples[i].contacts, origin);
-    y.row(i) = (samples[i].wrist_position_m - origin).transpose();
+    x.row(i) = features(samples[i].orientation, samples[i].contacts, origin, options.hand_frame);
+    const Vec3 d = samples[i].wrist_position_m - origin;
+    y.row(i) = (options.hand_frame ? Vec3(samples[i].orientation.normalized().conjugate() * d) : d)
+                   .transpose();
   }
   WristPositionElm m;
   m.options_ = options;
@@ -86,8 +93,9 @@ WristPositionElm WristPositionElm::fit(std::span<const WristSample> samples,
 Vec3 WristPositionElm::predict(const Eigen::Quaterniond& orientation,
                                const Triplet& contacts) const {
   const Vec3 origin = options_.centred ? centroid(contacts) : Vec3::Zero();
-  const Eigen::MatrixXd x = features(orientation, contacts, origin);
-  return elm_.predict(x).row(0).transpose() + origin;
+  const Eigen::MatrixXd x = features(orientation, contacts, origin, options_.hand_frame);
+  const Vec3 d = elm_.predict(x).row(0).transpose();
+  return (options_.hand_frame ? Vec3(orientation.normalized() * d) : d) + origin;
 }
 
 }  // namespace prehend::robot

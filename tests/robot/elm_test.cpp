@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace prehend::robot {
 namespace {
@@ -82,6 +83,43 @@ TEST(Elm, WristPositionFromOrientationAndContacts) {
   const double e400 = mean_error(train, o);
   EXPECT_LT(e400, 0.02) << e400;  // the wrist moves over 0.2 m and more; measured 0.0115 m
   EXPECT_LT(e400, e60);
+}
+
+// The same with orientations over all of SO(3): in the hand frame the wrist's offset from the
+// contacts depends on the joints alone, so the hand-frame regressor does better than the
+// object-frame (centred) one, which has to learn the rotation too.
+TEST(Elm, HandFrameInputsCopeWithAnyOrientation) {
+  const BarrettHandModel hand;
+  geometry::Random rng(8);
+  auto draw = [&] {
+    HandPose pose;
+    Eigen::Quaterniond q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+    pose.orientation = q.normalized();
+    pose.wrist_position_m = Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
+    pose.joints.spread_rad = rng.uniform(0.3, 1.2);
+    for (double& qk : pose.joints.proximal_rad) qk = rng.uniform(0.8, 1.6);
+    WristSample s;
+    s.orientation = pose.orientation;
+    s.wrist_position_m = pose.wrist_position_m;
+    const auto tips = fingertips(hand, pose);
+    for (int k = 0; k < 3; ++k) s.contacts[k] = {tips[k], Vec3::UnitZ()};
+    return s;
+  };
+  std::vector<WristSample> train, test;
+  for (int i = 0; i < 400; ++i) train.push_back(draw());
+  for (int i = 0; i < 50; ++i) test.push_back(draw());
+  auto mean_error = [&](const WristElmOptions& o) {
+    const WristPositionElm m = WristPositionElm::fit(train, o);
+    double sum = 0;
+    for (const WristSample& s : test) sum += (m.predict(s.orientation, s.contacts) - s.wrist_position_m).norm();
+    return sum / test.size();
+  };
+  WristElmOptions object_frame{.elm = {.hidden_nodes = 60, .ridge = 1e-4}};
+  WristElmOptions hand_frame = object_frame;
+  hand_frame.hand_frame = true;
+  const double e_object = mean_error(object_frame), e_hand = mean_error(hand_frame);
+  std::printf("mean wrist error: object frame %.4f m, hand frame %.4f m\n", e_object, e_hand);
+  EXPECT_LT(e_hand, 0.5 * e_object);
 }
 
 }  // namespace

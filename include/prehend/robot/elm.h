@@ -51,6 +51,8 @@ struct WristElmOptions {
   ElmOptions elm;
   bool centred = true;  // contacts and wrist relative to the contacts' centroid (our choice;
                         // false: absolute object-frame coordinates as the seed states Eq. 9)
+  bool hand_frame = false;  // contacts and wrist (relative as above) rotated into the hand frame,
+                            // R^T (p - origin), the prediction rotated back (our choice)
 };
 
 /// Eq. 9's regressor F_m: the 9 entries of the wrist rotation matrix and the 9 contact
