@@ -256,6 +256,28 @@ void BM_StudyElmTable2(benchmark::State& state) {
                   n, mean(errors), sd(errors), mean(grasps), sd(grasps), kSplits);
       state.counters["b" + std::to_string(n) + "_error_m"] = mean(errors);
     }
+    // What wrist error the fingers alone absorb: the true wrist (r = 0: a check of the test itself)
+    // and the true wrist moved by r in a random direction, joints re-solved by configure_fingers.
+    for (double r : {0.0, 0.0025, 0.005, 0.0105, 0.02}) {
+      std::vector<double> grasps;
+      geometry::Random dir_rng(21);
+      for (int split = 0; split < kSplits; ++split) {
+        std::vector<CollectedConfiguration> c = all;
+        geometry::Random rng(11 + static_cast<std::uint64_t>(split));
+        for (std::size_t i = c.size(); i > 1; --i) std::swap(c[i - 1], c[rng.index(i)]);
+        int grasp = 0;
+        for (int i = 0; i < 20; ++i) {
+          const WristSample& t = c[i].sample;
+          const Vec3 d = Vec3(dir_rng.normal(), dir_rng.normal(), dir_rng.normal()).normalized();
+          grasp += configure_fingers(t.wrist_position_m + r * d, t.orientation, t.contacts, {0, 1, 2},
+                                     study_parts()[c[i].part].cloud_m, options().hand)
+                       .success;
+        }
+        grasps.push_back(grasp);
+      }
+      std::printf("true wrist moved by %.4f m: still grasp %.1f +- %.1f of 20 (%d splits)\n", r,
+                  mean(grasps), sd(grasps), kSplits);
+    }
     // The ELM's size with 180 training configurations (centred inputs), other settings default.
     for (int hidden : {10, 20, 80, 160}) {
       std::vector<double> errors, grasps;
