@@ -53,12 +53,13 @@ const ConfigurationCollection& collection() {
     ConfigurationCollection r = collect_configurations(study_parts(), kSeedsPerPart, options(), 0);
     std::vector<int> per_part(study_parts().size(), 0);
     for (const auto& x : r.configurations) ++per_part[x.part];
-    std::printf("collection: %zu parts x %d seeds: %ld DPSO runs, %ld found a triplet, %ld of them"
-                " duplicates, %ld configured\n",
-                study_parts().size(), kSeedsPerPart, r.searches, r.found, r.duplicates, r.configured);
+    std::printf(
+        "collection: %zu parts x %d seeds: %ld DPSO runs, %ld found a triplet, %ld of them"
+        " duplicates, %ld configured\n",
+        study_parts().size(), kSeedsPerPart, r.searches, r.found, r.duplicates, r.configured);
     for (std::size_t i = 0; i < per_part.size(); ++i)
-      std::printf("  %-16s %4zu graspable points: %2d configurations\n", study_parts()[i].name.c_str(),
-                  study_parts()[i].graspable.size(), per_part[i]);
+      std::printf("  %-16s %4zu graspable points: %2d configurations\n",
+                  study_parts()[i].name.c_str(), study_parts()[i].graspable.size(), per_part[i]);
     return r;
   }();
   return c;
@@ -223,8 +224,8 @@ void BM_StudyElmTable2(benchmark::State& state) {
       Vec3 o = Vec3::Zero();
       for (int i = 0; i < n; ++i) {
         const WristSample& s = c[20 + i].sample;
-        const Vec3 centroid = (s.contacts[0].position_m + s.contacts[1].position_m +
-                               s.contacts[2].position_m) / 3;
+        const Vec3 centroid =
+            (s.contacts[0].position_m + s.contacts[1].position_m + s.contacts[2].position_m) / 3;
         o += s.orientation.conjugate() * (s.wrist_position_m - centroid);
       }
       return Vec3(o / n);
@@ -240,8 +241,8 @@ void BM_StudyElmTable2(benchmark::State& state) {
         int grasp = 0;
         for (int i = 0; i < 20; ++i) {
           const WristSample& t = c[i].sample;
-          const Vec3 centroid = (t.contacts[0].position_m + t.contacts[1].position_m +
-                                 t.contacts[2].position_m) / 3;
+          const Vec3 centroid =
+              (t.contacts[0].position_m + t.contacts[1].position_m + t.contacts[2].position_m) / 3;
           const Vec3 p = centroid + t.orientation * o;
           error += (p - t.wrist_position_m).norm();
           grasp += configure_fingers(p, t.orientation, t.contacts, {0, 1, 2},
@@ -251,9 +252,10 @@ void BM_StudyElmTable2(benchmark::State& state) {
         errors.push_back(error / 20);
         grasps.push_back(grasp);
       }
-      std::printf("offset baseline, %3d training: mean wrist error %.4f +- %.4f m, still grasp "
-                  "%.1f +- %.1f of 20 (%d splits)\n",
-                  n, mean(errors), sd(errors), mean(grasps), sd(grasps), kSplits);
+      std::printf(
+          "offset baseline, %3d training: mean wrist error %.4f +- %.4f m, still grasp "
+          "%.1f +- %.1f of 20 (%d splits)\n",
+          n, mean(errors), sd(errors), mean(grasps), sd(grasps), kSplits);
       state.counters["b" + std::to_string(n) + "_error_m"] = mean(errors);
     }
     // What wrist error the fingers alone absorb: the true wrist (r = 0: a check of the test itself)
@@ -269,8 +271,8 @@ void BM_StudyElmTable2(benchmark::State& state) {
         for (int i = 0; i < 20; ++i) {
           const WristSample& t = c[i].sample;
           const Vec3 d = Vec3(dir_rng.normal(), dir_rng.normal(), dir_rng.normal()).normalized();
-          grasp += configure_fingers(t.wrist_position_m + r * d, t.orientation, t.contacts, {0, 1, 2},
-                                     study_parts()[c[i].part].cloud_m, options().hand)
+          grasp += configure_fingers(t.wrist_position_m + r * d, t.orientation, t.contacts,
+                                     {0, 1, 2}, study_parts()[c[i].part].cloud_m, options().hand)
                        .success;
         }
         grasps.push_back(grasp);
@@ -304,17 +306,19 @@ void BM_StudyElmTable2(benchmark::State& state) {
         errors.push_back(error / 20);
         grasps.push_back(grasp);
       }
-      std::printf("centred  inputs, 180 training, L = %3d: mean wrist error %.4f +- %.4f m, still "
-                  "grasp %.1f +- %.1f of 20 (%d splits)\n",
-                  hidden, mean(errors), sd(errors), mean(grasps), sd(grasps), kSplits);
+      std::printf(
+          "centred  inputs, 180 training, L = %3d: mean wrist error %.4f +- %.4f m, still "
+          "grasp %.1f +- %.1f of 20 (%d splits)\n",
+          hidden, mean(errors), sd(errors), mean(grasps), sd(grasps), kSplits);
     }
     struct Inputs {
       const char* name;
       const char* key;
       bool centred, hand_frame;
     };
-    for (const Inputs& in : {Inputs{"centred ", "c", true, false}, Inputs{"absolute", "a", false, false},
-                             Inputs{"hand fr.", "h", true, true}}) {
+    for (const Inputs& in :
+         {Inputs{"centred ", "c", true, false}, Inputs{"absolute", "a", false, false},
+          Inputs{"hand fr.", "h", true, true}}) {
       for (int n : {60, 120, 180}) {
         std::vector<double> errors, grasps;
         for (int split = 0; split < kSplits; ++split) {
@@ -341,13 +345,15 @@ void BM_StudyElmTable2(benchmark::State& state) {
           }
           errors.push_back(error / 20);
           grasps.push_back(grasp);
-          std::printf("  %s inputs, %3d training, split %d: mean wrist error %.4f m, %d of 20 still"
-                      " grasp\n", in.name, n, split, error / 20, grasp);
+          std::printf(
+              "  %s inputs, %3d training, split %d: mean wrist error %.4f m, %d of 20 still"
+              " grasp\n",
+              in.name, n, split, error / 20, grasp);
         }
-        std::printf("%s inputs, %3d training: mean wrist error %.4f +- %.4f m, still grasp %.1f +- "
-                    "%.1f of 20 (%d splits, mean +- sd)\n",
-                    in.name, n, mean(errors), sd(errors), mean(grasps),
-                    sd(grasps), kSplits);
+        std::printf(
+            "%s inputs, %3d training: mean wrist error %.4f +- %.4f m, still grasp %.1f +- "
+            "%.1f of 20 (%d splits, mean +- sd)\n",
+            in.name, n, mean(errors), sd(errors), mean(grasps), sd(grasps), kSplits);
         const std::string key = std::string(in.key) + std::to_string(n);
         state.counters[key + "_error_m"] = mean(errors);
         state.counters[key + "_grasp"] = mean(grasps);

@@ -95,7 +95,8 @@ TEST(Elm, HandFrameInputsCopeWithAnyOrientation) {
     HandPose pose;
     Eigen::Quaterniond q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
     pose.orientation = q.normalized();
-    pose.wrist_position_m = Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
+    pose.wrist_position_m =
+        Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
     pose.joints.spread_rad = rng.uniform(0.3, 1.2);
     for (double& qk : pose.joints.proximal_rad) qk = rng.uniform(0.8, 1.6);
     WristSample s;
@@ -111,7 +112,8 @@ TEST(Elm, HandFrameInputsCopeWithAnyOrientation) {
   auto mean_error = [&](const WristElmOptions& o) {
     const WristPositionElm m = WristPositionElm::fit(train, o);
     double sum = 0;
-    for (const WristSample& s : test) sum += (m.predict(s.orientation, s.contacts) - s.wrist_position_m).norm();
+    for (const WristSample& s : test)
+      sum += (m.predict(s.orientation, s.contacts) - s.wrist_position_m).norm();
     return sum / test.size();
   };
   WristElmOptions object_frame{.elm = {.hidden_nodes = 60, .ridge = 1e-4}};

@@ -59,7 +59,8 @@ struct CollectedConfiguration {
 
 /// The collection and what it cost.
 struct ConfigurationCollection {
-  std::vector<CollectedConfiguration> configurations;  // by part, then by seed
+  // The successful configurations, by part, then by seed.
+  std::vector<CollectedConfiguration> configurations;
   long seeds = 0;       // parts x per_part
   long searches = 0;    // DPSO runs
   long found = 0;       // DPSO runs whose best triplet is in force closure with the hand's area
