@@ -6,6 +6,7 @@
 #include "support/weka.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -54,8 +55,14 @@ inline std::optional<WekaFigures> weka_figures(const std::string& kind, const st
   // WEKA's own options first: everything after a "--" belongs to a meta classifier's base.
   std::vector<std::string> train_args = {"-t", train_arff, "-d", model, "-no-cv"};
   train_args.insert(train_args.end(), w->second.second.begin(), w->second.second.end());
+  // A failing WEKA run is said on stderr, so that a missing figure has a reason.
+  auto failed = [&](const test::weka::RunResult& r) {
+    std::fprintf(stderr, "WEKA %s failed (exit %d): %s\n", w->second.first.c_str(), r.exit_code,
+                 r.err.substr(0, r.err.find('\n')).c_str());
+    return std::nullopt;
+  };
   const test::weka::RunResult trained = test::weka::run(w->second.first, train_args, dir);
-  if (trained.exit_code != 0) return std::nullopt;
+  if (trained.exit_code != 0) return failed(trained);
   WekaFigures f;
   if (const auto at = trained.out.find("Time taken to build model:"); at != std::string::npos)
     f.train_seconds = std::stod(trained.out.substr(at + 26));
@@ -63,7 +70,10 @@ inline std::optional<WekaFigures> weka_figures(const std::string& kind, const st
     double best = 1e300;
     for (int rep = 0; rep < 2; ++rep) {
       const auto r = test::weka::run(w->second.first, {"-l", model, "-T", arff, "-p", "0", "-distribution"}, dir);
-      if (r.exit_code != 0) return -1.0;
+      if (r.exit_code != 0) {
+        failed(r);
+        return -1.0;
+      }
       best = std::min(best, r.wall_seconds);
     }
     return best;

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 namespace prehend::twohand {
 namespace {
@@ -43,9 +44,6 @@ bool better(const Candidate& a, const Candidate& b) {
   return a.pair < b.pair;
 }
 
-// Candidates kept for the final selection; beyond twice this many, the pool is cut back to the
-// best kPoolCap (exact as long as suppression finds K grasps among them, see select()).
-constexpr std::size_t kPoolCap = std::size_t{1} << 20;
 constexpr std::size_t kMaxSamples = 50000;
 
 void check_options(const PredictOptions& o) {
@@ -64,6 +62,7 @@ void check_options(const PredictOptions& o) {
   if (!(std::isfinite(o.tie_resolution) && o.tie_resolution >= 0.0 && o.tie_resolution <= 0.1))
     throw InputError("--tie-resolution", "must be a number in [0, 0.1]");
   if (o.chunk_pairs < 1) throw InputError("chunk_pairs", "must be at least 1");
+  if (o.pool_cap < o.top_k) throw InputError("pool_cap", "must be at least --top");
 }
 
 std::string metres(double v) {
@@ -126,7 +125,13 @@ TwoHandResult predict(const geometry::TriangleMesh& mesh, bool closed,
   const double min_sq = feature_frame.min_separation_m * feature_frame.min_separation_m;
   const unsigned threads = geometry::resolve_threads(options.threads);
   const std::size_t rows_per_chunk = std::max<std::size_t>(1, options.chunk_pairs / (n - 1));
+  // Reserved once: growing a vector of millions of candidates by doubling spends more time in
+  // copies and page faults than a fast classifier spends scoring.
   std::vector<Candidate> pool;
+  pool.reserve(std::min<std::size_t>(result.counts.pairs_total,
+                                     2 * options.pool_cap + rows_per_chunk * (n - 1)));
+  learn::Matrix X;
+  std::optional<Candidate> cut;  // the worst of the pool after the last trim
   std::vector<std::size_t> row_count(rows_per_chunk), row_offset(rows_per_chunk + 1);
   std::vector<std::uint64_t> chunk_pairs;
   std::size_t degenerate = 0, beyond = 0;
@@ -167,7 +172,7 @@ TwoHandResult predict(const geometry::TriangleMesh& mesh, bool closed,
       continue;
     }
     // Pass 2: the features of those pairs, in row order.
-    learn::Matrix X(static_cast<Eigen::Index>(kept), 6);
+    X.resize(static_cast<Eigen::Index>(kept), 6);  // keeps its memory while the size repeats
     chunk_pairs.resize(kept);
     geometry::parallel_for(rows, threads, 8, [&](std::size_t b, std::size_t e, unsigned) {
       std::size_t unused = 0;
@@ -195,16 +200,21 @@ TwoHandResult predict(const geometry::TriangleMesh& mesh, bool closed,
     for (std::size_t k = 0; k < kept; ++k) {
       PREHEND_CHECK(std::isfinite(p[k]) && p[k] >= 0.0 && p[k] <= 1.0,
                     "classifier " + classifier.name() + " returned a probability outside [0, 1]");
-      const std::uint64_t pair = chunk_pairs[k];
-      const Vec3 midpoint = 0.5 * (samples.points[pair / n] + samples.points[pair % n]);
       const double level =
           options.tie_resolution > 0.0 ? std::floor(p[k] / options.tie_resolution) : p[k];
-      pool.push_back({p[k], level, static_cast<float>((midpoint - mp.centroid_m).squaredNorm()),
-                      pair});
+      if (cut && level < cut->level) continue;  // cannot enter the best pool_cap any more
+      const std::uint64_t pair = chunk_pairs[k];
+      const Vec3 midpoint = 0.5 * (samples.points[pair / n] + samples.points[pair % n]);
+      const Candidate c{p[k], level, static_cast<float>((midpoint - mp.centroid_m).squaredNorm()),
+                        pair};
+      if (!cut || better(c, *cut)) pool.push_back(c);
     }
-    if (pool.size() > 2 * kPoolCap) {
-      std::nth_element(pool.begin(), pool.begin() + kPoolCap, pool.end(), better);
-      pool.resize(kPoolCap);
+    if (pool.size() > 2 * options.pool_cap) {
+      // Keep the best pool_cap. The pool_cap-th best so far only rises from here on, so a later
+      // candidate that is not better than it can never be among the final best pool_cap.
+      std::nth_element(pool.begin(), pool.begin() + (options.pool_cap - 1), pool.end(), better);
+      pool.resize(options.pool_cap);
+      cut = pool.back();
     }
   }
   result.counts.pairs_degenerate = degenerate;

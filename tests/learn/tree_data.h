@@ -44,7 +44,11 @@ inline learn::Dataset synthetic_grasps(int rows, std::uint64_t seed) {
 inline void write_test_arff(const std::string& path, const learn::Dataset& d) {
   std::ofstream out(path);
   out << "@relation synthetic_grasps\n";
-  for (const auto& name : d.feature_names) out << "@attribute " << name << " numeric\n";
+  for (Eigen::Index c = 0; c < d.X.cols(); ++c)  // unnamed columns are f1, f2, ...
+    out << "@attribute "
+        << (static_cast<std::size_t>(c) < d.feature_names.size() ? d.feature_names[c]
+                                                                  : "f" + std::to_string(c + 1))
+        << " numeric\n";
   out << "@attribute class {0,1}\n@data\n";
   char buf[64];
   for (Eigen::Index r = 0; r < d.X.rows(); ++r) {

@@ -122,6 +122,29 @@ TEST(TwoHandPredict, ScoresEveryPairWithinReachAndFindsTheBruteForceBest) {
     EXPECT_EQ(r.grasps[k].left.sample, ids[order[k]].second) << k;
     EXPECT_LE((r.grasps[k].right.position - r.grasps[k].left.position).norm(), o.max_spread_m);
   }
+  // A pool far smaller than the candidates (trimmed again and again while scoring, later
+  // candidates checked against its worst) gives the same answer, with and without suppression.
+  PredictOptions small_pool = o;
+  small_pool.pool_cap = 8;
+  small_pool.chunk_pairs = 500;
+  const TwoHandResult trimmed = predict(box, true, rule_classifier(), small_pool);
+  ASSERT_EQ(trimmed.grasps.size(), 5u);
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(trimmed.grasps[k].right.sample, r.grasps[k].right.sample) << k;
+    EXPECT_EQ(trimmed.grasps[k].left.sample, r.grasps[k].left.sample) << k;
+  }
+  PredictOptions suppressed = o;
+  suppressed.nms_radius_rel = 0.1;
+  PredictOptions suppressed_small = suppressed;
+  suppressed_small.pool_cap = 4000;
+  suppressed_small.chunk_pairs = 500;
+  const TwoHandResult a = predict(box, true, rule_classifier(), suppressed);
+  const TwoHandResult b = predict(box, true, rule_classifier(), suppressed_small);
+  ASSERT_EQ(a.grasps.size(), b.grasps.size());
+  for (std::size_t k = 0; k < a.grasps.size(); ++k) {
+    EXPECT_EQ(a.grasps[k].right.sample, b.grasps[k].right.sample) << k;
+    EXPECT_EQ(a.grasps[k].left.sample, b.grasps[k].left.sample) << k;
+  }
 }
 
 TEST(TwoHandPredict, SameSeedSameGraspsWhateverTheThreadsOrChunks) {

@@ -43,6 +43,8 @@ struct PredictOptions {
                                 // (nearer first); 0: only equal probabilities tie
   unsigned threads = 0;         // 0: all cores (features and predict_proba)
   std::size_t chunk_pairs = std::size_t{1} << 18;  // rows per predict_proba call
+  std::size_t pool_cap = std::size_t{1} << 20;     // best candidates kept for the final ranking
+                                                   // (exact while suppression finds K among them)
 };
 
 /// One palm of a grasp: a surface sample.
