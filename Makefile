@@ -54,10 +54,12 @@ bench: build
 CROWD_DB ?= data/synthetic/crowd.db  # opened read-only in effect; SQLite may leave -wal/-shm beside it (ignored)
 default-model: build
 	@# The selection rule (--classifier best) picks random-forest (by-object precision 0.871 vs
-	@# XGBoost's 0.853, neither reaches 0.95), but its file is 6 MB and it scores 4M pairs in 34 s
-	@# here against XGBoost's 5 s: the bundled model is the runner-up, XGBoost (docs/learning.md).
-	$(BUILD)/bin/prehend train --db $(CROWD_DB) --classifier xgboost --seed 1 --out models/default.model.json
+	@# XGBoost's 0.853, neither reaches 0.95), but its file is 6 MB and it is the slowest to score
+	@# (docs/predict.md): the bundled model is the runner-up, XGBoost, with 30 rounds of depth 4
+	@# (by-object as good as XGBoost's default 100 x 6, and several times faster; docs/learning.md).
+	$(BUILD)/bin/prehend train --db $(CROWD_DB) --classifier xgboost --seed 1 --param rounds=30 --param max_depth=4 --out models/default.model.json
 	$(BUILD)/bin/prehend evaluate --db $(CROWD_DB) --protocol by-object --repeats 5 --seed 1 --no-analysis --json docs/default-model-by-object.json
+	$(BUILD)/bin/prehend evaluate --db $(CROWD_DB) --classifiers xgboost --protocol by-object --repeats 5 --seed 1 --no-analysis --param xgboost.rounds=30 --param xgboost.max_depth=4 --json docs/default-model-bundled-by-object.json
 	$(BUILD)/bin/prehend evaluate --db $(CROWD_DB) --protocol paper --seed 1 --json docs/default-model-paper.json
 
 # The bundled synthetic dataset (data/synthetic, docs/annotator.md): `dataset` rebuilds it from

@@ -23,6 +23,9 @@
 #include <chrono>
 #include <filesystem>
 #include <map>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -77,9 +80,12 @@ const learn::Dataset& weka_pairs() {
 
 // WEKA's rows/s for `kind` on the weka_pairs subset (bench/weka_bench.h), measured once per
 // kind; 0 when WEKA is missing or has no such classifier.
-double weka_rows_per_s(const std::string& kind) {
+double weka_rows_per_s(const std::string& kind, const std::vector<std::string>* options = nullptr) {
   static std::map<std::string, double> cache;
-  if (const auto it = cache.find(kind); it != cache.end()) return it->second;
+  std::string key = kind;
+  if (options)
+    for (const std::string& o : *options) key += " " + o;
+  if (const auto it = cache.find(key); it != cache.end()) return it->second;
   static test::TempDir* dir = nullptr;
   if (!dir) {
     dir = new test::TempDir("prehend_predict_bench_");
@@ -91,11 +97,13 @@ double weka_rows_per_s(const std::string& kind) {
     test::write_test_arff(dir->path("one.arff"), one);
   }
   const auto f = bench::weka_figures(kind, dir->path("train.arff"), dir->path("pairs.arff"),
-                                     static_cast<double>(kWekaRows), dir->path("one.arff"), dir->dir());
-  return cache[kind] = f ? f->rows_per_s : 0.0;
+                                     static_cast<double>(kWekaRows), dir->path("one.arff"), dir->dir(),
+                                     options);
+  return cache[key] = f ? f->rows_per_s : 0.0;
 }
 
-void run_predict(benchmark::State& state, const learn::Classifier& classifier, const std::string& kind) {
+void run_predict(benchmark::State& state, const learn::Classifier& classifier, const std::string& kind,
+                 const std::vector<std::string>* weka_options = nullptr) {
   twohand::TwoHandResult r;
   for (auto _ : state) {
     r = twohand::predict(bench_mesh(), true, classifier, bench_options());
@@ -107,7 +115,7 @@ void run_predict(benchmark::State& state, const learn::Classifier& classifier, c
   state.counters["score_s"] = r.timings.score_seconds;
   state.counters["features_s"] = r.timings.features_seconds;
   state.counters["pairs/s"] = pairs_per_s;
-  const double weka = weka_rows_per_s(kind);
+  const double weka = weka_rows_per_s(kind, weka_options);
   if (weka > 0) {
     state.counters["weka_rows/s"] = weka;
     state.counters["x_weka"] = pairs_per_s / weka;
@@ -133,7 +141,15 @@ void BM_PredictDefaultModel(benchmark::State& state) {
   }
   const learn::LoadedClassifier loaded = learn::load_classifier(path);
   state.SetLabel(loaded.envelope.classifier);
-  run_predict(state, *loaded.classifier, loaded.envelope.classifier);
+  // WEKA's counterpart of a booster gets as many trees of the same depth as the bundled one.
+  std::optional<std::vector<std::string>> weka_options;
+  const auto& params = loaded.envelope.params;
+  if (loaded.envelope.classifier == "xgboost" && params.contains("rounds") && params.contains("max_depth"))
+    weka_options = std::vector<std::string>{
+        "-I", std::to_string(params["rounds"].get<int>()), "-W", "weka.classifiers.trees.REPTree",
+        "--", "-L", std::to_string(params["max_depth"].get<int>())};
+  run_predict(state, *loaded.classifier, loaded.envelope.classifier,
+              weka_options ? &*weka_options : nullptr);
 }
 
 const int registered = [] {

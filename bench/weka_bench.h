@@ -45,16 +45,20 @@ struct WekaFigures {
 /// `one_arff` (one row): the difference is the per-row cost (ARFF parsing and the printed
 /// prediction included; JVM start and model loading cancel). Best of two runs each. Nothing when
 /// WEKA is missing, has no counterpart, or fails.
+/// `options`, when given, replace the counterpart's default options (a model trained with other
+/// settings than ours' defaults, such as the bundled booster).
 inline std::optional<WekaFigures> weka_figures(const std::string& kind, const std::string& train_arff,
                                                const std::string& score_arff, double score_rows,
                                                const std::string& one_arff,
-                                               const std::filesystem::path& dir) {
+                                               const std::filesystem::path& dir,
+                                               const std::vector<std::string>* options = nullptr) {
   const auto w = weka_counterparts().find(kind);
   if (w == weka_counterparts().end() || !test::weka::available()) return std::nullopt;
-  const std::string model = (dir / (kind + ".model")).string();
+  const std::string model = (dir / (kind + std::to_string(options ? options->size() : 0) + ".model")).string();
+  const std::vector<std::string>& weka_options = options ? *options : w->second.second;
   // WEKA's own options first: everything after a "--" belongs to a meta classifier's base.
   std::vector<std::string> train_args = {"-t", train_arff, "-d", model, "-no-cv"};
-  train_args.insert(train_args.end(), w->second.second.begin(), w->second.second.end());
+  train_args.insert(train_args.end(), weka_options.begin(), weka_options.end());
   // A failing WEKA run is said on stderr, so that a missing figure has a reason.
   auto failed = [&](const test::weka::RunResult& r) {
     std::fprintf(stderr, "WEKA %s failed (exit %d): %s\n", w->second.first.c_str(), r.exit_code,

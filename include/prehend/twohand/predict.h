@@ -38,12 +38,12 @@ struct PredictOptions {
                                 // bounding-box diagonal (non-maximum suppression)
   double max_spread_m = 0.0;    // pairs further apart are skipped unscored; 0: max_grip_span_m()
   double min_size_m = 0.10;     // a bounding-box diagonal below this is too small for two hands
-  double tie_resolution = 1e-3; // probabilities in the same multiple of this are a tie, ranked
+  double tie_resolution = 0.01; // probabilities in the same multiple of this are a tie, ranked
                                 // by the palms' midpoint's distance to the centre of mass
                                 // (nearer first); 0: only equal probabilities tie
   unsigned threads = 0;         // 0: all cores (features and predict_proba)
   std::size_t chunk_pairs = std::size_t{1} << 18;  // rows per predict_proba call
-  std::size_t pool_cap = std::size_t{1} << 20;     // best candidates kept for the final ranking
+  std::size_t pool_cap = std::size_t{1} << 17;     // best candidates kept for the final ranking
                                                    // (exact while suppression finds K among them)
 };
 
