@@ -52,22 +52,30 @@ TEST(Elm, BadTrainingDataIsAnInputError) {
 // Wrist samples from the hand's own kinematics (fingertips of random joint angles around a
 // fixed hand orientation family are the contacts): the wrist regressor recovers the wrist
 // to a fraction of the hand's size, better with more samples.
+// A BH8 pose with the given orientation, a wrist within 0.1 m of the origin and joints drawn
+// in their working range, as the ELM sees it: the fingertips are the contacts.
+WristSample random_pose_sample(const BarrettHandModel& hand, geometry::Random& rng,
+                               const Eigen::Quaterniond& orientation) {
+  HandPose pose;
+  pose.orientation = orientation;
+  pose.wrist_position_m = Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
+  pose.joints.spread_rad = rng.uniform(0.3, 1.2);
+  for (double& q : pose.joints.proximal_rad) q = rng.uniform(0.8, 1.6);
+  WristSample s;
+  s.orientation = pose.orientation;
+  s.wrist_position_m = pose.wrist_position_m;
+  const auto tips = fingertips(hand, pose);
+  for (int k = 0; k < 3; ++k) s.contacts[k] = {tips[k], Vec3::UnitZ()};
+  return s;
+}
+
 TEST(Elm, WristPositionFromOrientationAndContacts) {
   const BarrettHandModel hand;
   geometry::Random rng(6);
   auto draw = [&] {
-    HandPose pose;
     const Eigen::Vector3d axis(rng.normal(), rng.normal(), rng.normal());
-    pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(rng.uniform(0, 0.6), axis.normalized()));
-    pose.wrist_position_m = Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
-    pose.joints.spread_rad = rng.uniform(0.3, 1.2);
-    for (double& q : pose.joints.proximal_rad) q = rng.uniform(0.8, 1.6);
-    WristSample s;
-    s.orientation = pose.orientation;
-    s.wrist_position_m = pose.wrist_position_m;
-    const auto tips = fingertips(hand, pose);
-    for (int k = 0; k < 3; ++k) s.contacts[k] = {tips[k], Vec3::UnitZ()};
-    return s;
+    return random_pose_sample(hand, rng,
+                              Eigen::Quaterniond(Eigen::AngleAxisd(rng.uniform(0, 0.6), axis.normalized())));
   };
   std::vector<WristSample> train, test;
   for (int i = 0; i < 400; ++i) train.push_back(draw());
@@ -92,19 +100,8 @@ TEST(Elm, HandFrameInputsCopeWithAnyOrientation) {
   const BarrettHandModel hand;
   geometry::Random rng(8);
   auto draw = [&] {
-    HandPose pose;
-    Eigen::Quaterniond q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
-    pose.orientation = q.normalized();
-    pose.wrist_position_m =
-        Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
-    pose.joints.spread_rad = rng.uniform(0.3, 1.2);
-    for (double& qk : pose.joints.proximal_rad) qk = rng.uniform(0.8, 1.6);
-    WristSample s;
-    s.orientation = pose.orientation;
-    s.wrist_position_m = pose.wrist_position_m;
-    const auto tips = fingertips(hand, pose);
-    for (int k = 0; k < 3; ++k) s.contacts[k] = {tips[k], Vec3::UnitZ()};
-    return s;
+    const Eigen::Quaterniond q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+    return random_pose_sample(hand, rng, q.normalized());
   };
   std::vector<WristSample> train, test;
   for (int i = 0; i < 400; ++i) train.push_back(draw());
