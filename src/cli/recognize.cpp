@@ -4,7 +4,6 @@
 #include "model_options.h"
 #include "prehend/cli/commands.h"
 #include "prehend/error.h"
-#include "prehend/io/html_report.h"
 #include "prehend/io/read_model.h"
 #include "prehend/io/write_mesh.h"
 #include "prehend/geometry/frame.h"
@@ -14,7 +13,6 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <numbers>
@@ -61,12 +59,8 @@ geometry::PointCloud read_cloud(const CloudArgs& a, geometry::Random& rng) {
   return scan.cloud;
 }
 
-void write_json(const json& j, const std::string& path) {
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) throw InputError(path, "cannot write");
-  out << j.dump(1) << '\n';
-  if (!out) throw InputError(path, "write failed");
-}
+// Through the commands' one writer, so `--json -` is stdout as everywhere else (docs/cli.md).
+void write_json(const json& j, const std::string& path) { write_output(path, j.dump(1) + "\n"); }
 
 json votes_json(const std::map<std::string, int>& votes) {
   json v = json::object();
@@ -86,7 +80,7 @@ void add_train_recognizer(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--objects", a->objects, "folder written by prehend synth objects")->required();
-  cmd->add_option("--out", a->out, "model file to write")->required();
+  add_output_option(*cmd, "--out", a->out, "model file to write", false)->required();
   cmd->add_option("--k", a->train.k, "neighbours per kNN (default 3)")->check(CLI::PositiveNumber);
   cmd->add_option("--interest-points", a->train.describe.interest_points, "interest points per object (2000)")
       ->check(CLI::Range(2, 100000));
@@ -126,7 +120,7 @@ void add_categorize(CLI::App& app) {
   auto a = std::make_shared<Args>();
   add_cloud_options(*cmd, a->cloud);
   cmd->add_option("--recognizer", a->recognizer, "model file from prehend train-recognizer")->required();
-  cmd->add_option("--json", a->json_out, "write the result as JSON");
+  add_output_option(*cmd, "--json", a->json_out, "write the result as JSON");
   cmd->callback([a] {
     recognize::Recognizer rec = recognize::load_recognizer(a->recognizer);
     rec.describe.threads = a->cloud.threads;
@@ -134,7 +128,8 @@ void add_categorize(CLI::App& app) {
     const auto cloud = read_cloud(a->cloud, rng);
     const auto d = recognize::describe(cloud, rec.describe, rng);
     const auto p = rec.mknn.predict(d.signature);
-    std::cout << a->cloud.model.path << ": " << p.category << " (" << p.votes.at(p.category) << " of "
+    if (!stdout_taken({a->json_out}))
+      std::cout << a->cloud.model.path << ": " << p.category << " (" << p.votes.at(p.category) << " of "
               << 15 * rec.mknn.k() << " votes)\n";
     if (!a->json_out.empty())
       write_json({{"model", a->cloud.model.path}, {"category", p.category}, {"votes", votes_json(p.votes)},
@@ -174,9 +169,10 @@ void add_segment(CLI::App& app) {
   auto a = std::make_shared<Args>();
   add_cloud_options(*cmd, a->cloud);
   cmd->add_option("--recognizer", a->recognizer, "model file from prehend train-recognizer")->required();
-  cmd->add_option("--out", a->out, "coloured PLY of the interest points (red: graspable)")->required();
-  cmd->add_option("--html", a->html, "interactive 3-D view");
-  cmd->add_option("--json", a->json_out, "labels as JSON");
+  add_output_option(*cmd, "--out", a->out, "coloured PLY of the interest points (red: graspable)", false)
+      ->required();
+  add_output_option(*cmd, "--html", a->html, "interactive 3-D view");
+  add_output_option(*cmd, "--json", a->json_out, "labels as JSON");
   cmd->add_option("--category", a->category, "skip categorisation: use this category's SVM");
   cmd->add_option("--median-radius", a->median_radius_rel, "Eq. 2 radius x diameter (default: the model's)")
       ->check(CLI::PositiveNumber);
@@ -209,7 +205,8 @@ void add_segment(CLI::App& app) {
       points.push_back({to_json(cloud.points[d.keypoints[i]]), g ? 1 : 0, r.raw.empty() ? 0 : r.raw[i]});
     }
     io::write_ply_points(out, rgb, a->out);
-    std::cout << a->cloud.model.path << ": " << r.category << ", " << graspable << " of " << d.keypoints.size()
+    if (!stdout_taken({a->json_out, a->html}))
+      std::cout << a->cloud.model.path << ": " << r.category << ", " << graspable << " of " << d.keypoints.size()
               << " interest points graspable"
               << (rec.graspable.count(r.category) ? "" : " (the category has no graspable model)") << "; wrote "
               << a->out << "\n";
@@ -220,8 +217,8 @@ void add_segment(CLI::App& app) {
                       {"points", points}, {"columns", {"position_m", "graspable", "svm_raw"}}};
     if (!a->json_out.empty()) write_json(result, a->json_out);
     if (!a->html.empty())
-      io::write_html_report(a->html, "Prehend segment: " + a->cloud.model.path, "segment",
-                            nlohmann::json::parse(result.dump()));
+      write_html_output(a->html, "Prehend segment: " + a->cloud.model.path, "segment",
+                        nlohmann::json::parse(result.dump()));
   });
 }
 
@@ -247,17 +244,19 @@ void add_evaluate_recognition(CLI::App& app) {
                 "uniform in 360 deg) and the normals estimated from the points, as plan-hand "
                 "--recognizer sees it (default: a view from the front half, the mesh's normals)");
   add_seed_option(*cmd, o->seed, "random seed");  // issue 18: shared group
-  cmd->add_option("--json", *json_out, "write the result as JSON");
+  add_output_option(*cmd, "--json", *json_out, "write the result as JSON");
   cmd->callback([o, dir, json_out, all_round] {
     if (*all_round && !o->cloud.partial) throw InputError("--all-round", "needs --partial");
     if (*all_round) o->cloud.azimuth_range_rad = std::numbers::pi, o->cloud.estimate_normals = true;
     const auto catalogue = recognize::read_catalogue(*dir);
     const auto r = recognize::run_table1_protocol(catalogue, *o);
-    std::printf("%s clouds, %zu families, %zu trials: MKNN %.1f +/- %.1f %%, Random Forest %.1f +/- %.1f %%\n",
-                o->cloud.partial ? "partial" : "complete", r.families.size(), o->trials, 100 * r.mknn_mean,
-                100 * r.mknn_sd, 100 * r.forest_mean, 100 * r.forest_sd);
-    std::printf("graspable points: precision %.3f recall %.3f before Eq. 2, %.3f / %.3f after\n",
-                r.raw_precision, r.raw_recall, r.filtered_precision, r.filtered_recall);
+    if (!stdout_taken({*json_out})) {
+      std::printf("%s clouds, %zu families, %zu trials: MKNN %.1f +/- %.1f %%, Random Forest %.1f +/- %.1f %%\n",
+                  o->cloud.partial ? "partial" : "complete", r.families.size(), o->trials,
+                  100 * r.mknn_mean, 100 * r.mknn_sd, 100 * r.forest_mean, 100 * r.forest_sd);
+      std::printf("graspable points: precision %.3f recall %.3f before Eq. 2, %.3f / %.3f after\n",
+                  r.raw_precision, r.raw_recall, r.filtered_precision, r.filtered_recall);
+    }
     if (!json_out->empty())
       write_json({{"synthetic", true}, {"partial", o->cloud.partial},
                   {"normals", o->cloud.estimate_normals ? "estimated from the points" : "mesh"},

@@ -99,6 +99,23 @@ TEST_F(RecognizeCli, TrainCategorizeSegmentEvaluate) {
   EXPECT_TRUE(t1r["partial"].get<bool>());
   EXPECT_EQ(t1r["normals"], "estimated from the points");
   EXPECT_DOUBLE_EQ(t1r["view_azimuth_range_deg"].get<double>(), 180.0);
+
+  // `--json -` is stdout, as in every other command (session 9: these three wrote a file named
+  // "-" instead); stdout then holds the JSON alone.
+  r = run_command({PREHEND_BIN, "categorize", dir_.path("new.stl"), "--recognizer", rec, "--json", "-", "--points",
+                   "2000"},
+                  dir_.dir());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["category"], "toolbox") << r.out;
+  r = run_command({PREHEND_BIN, "segment", dir_.path("new.stl"), "--recognizer", rec, "--out", dir_.path("seg2.ply"),
+                   "--json", "-", "--points", "2000"},
+                  dir_.dir());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["graspable_points"], seg["graspable_points"]) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir_.path("-")));
+  r = run_command({PREHEND_BIN, "segment", dir_.path("new.stl"), "--recognizer", rec, "--out", "-"}, dir_.dir());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cannot go to stdout"), std::string::npos) << r.err;
 }
 
 TEST_F(RecognizeCli, MalformedInputsAreOneLineErrors) {
