@@ -57,7 +57,7 @@ FUZZ_TEST_SECONDS ?= 20
 # The model-file and recogniser targets link the main build's learn, features, physics and
 # geometry libraries (code their loaders never reach, uninstrumented): those are built first.
 fuzz-build: configure
-	@cmake --build $(BUILD) -j$(JOBS) --target prehend_learn prehend_features prehend_physics prehend_body prehend_geometry
+	@cmake --build $(BUILD) -j$(JOBS) --target prehend_learn prehend_features prehend_physics prehend_body prehend_geometry prehend_resources
 	@CXX=clang++ cmake -S tests/fuzz -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=None -DPREHEND_BUILD=$(abspath $(BUILD)) >/dev/null
 	@cmake --build $(FUZZ_BUILD) -j$(JOBS)
 

@@ -5,6 +5,7 @@
 
 #include "prehend/error.h"
 #include "prehend/resources/resources.h"
+#include "prehend/utf8.h"
 
 #include <Eigen/Geometry>
 
@@ -249,8 +250,14 @@ HandModel load_hand(const std::string& name_or_file) {
   if (!in) throw InputError(path, "cannot open the hand file");
   std::stringstream text;
   text << in.rdbuf();
+  // TinyXML 2.6 (liburdfdom's parser) reads past the end of its buffer on malformed UTF-8 (a
+  // multi-byte lead byte makes it skip bytes it never checks): the text is checked first.
+  const std::string xml = text.str();
+  if (const std::size_t bad = first_invalid_utf8(xml); bad != std::string::npos)
+    throw InputError(path, "not a valid URDF (byte " + std::to_string(bad) + " is not UTF-8)");
+  if (xml.find('\0') != std::string::npos) throw InputError(path, "not a valid URDF (a NUL byte)");
   console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);  // our own one-line errors
-  Reader r{path, urdf::parseURDF(text.str())};
+  Reader r{path, urdf::parseURDF(xml)};
   if (!r.model) throw InputError(path, "not a valid URDF (liburdfdom could not parse it)");
   HandModel h;
   h.name = r.model->getName();

@@ -1,5 +1,7 @@
 #include "request_checks.h"
 
+#include "prehend/utf8.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -94,17 +96,9 @@ bool unsafe_path(const std::string& path) {
 // (issue 17: a model file named in Latin-1 stopped every start of the server).
 std::string valid_utf8(const std::string& text) {
   std::string out;
-  std::size_t i = 0;
-  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
-  while (i < text.size()) {
-    const unsigned char c = s[i];
-    std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
-    bool ok = n > 0 && i + n <= text.size();
-    for (std::size_t k = 1; ok && k < n; ++k) ok = (s[i + k] & 0xc0) == 0x80;
-    if (ok && n == 2) ok = c >= 0xc2;                                       // overlong
-    if (ok && n == 3) ok = !(c == 0xe0 && s[i + 1] < 0xa0) && !(c == 0xed && s[i + 1] >= 0xa0);
-    if (ok && n == 4) ok = !(c == 0xf0 && s[i + 1] < 0x90) && !(c == 0xf4 && s[i + 1] >= 0x90) && c <= 0xf4;
-    if (!ok) {
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t n = utf8_sequence_length(text, i);
+    if (n == 0) {
       out.push_back('?');
       ++i;
       continue;

@@ -87,3 +87,14 @@ foreach(ext csv jsonl)
   target_link_options(fuzz_manifest_${ext} PRIVATE ${FUZZ_FLAGS})
   target_link_libraries(fuzz_manifest_${ext} PRIVATE nlohmann_json::nlohmann_json)
 endforeach()
+
+# ---- session 9: the hand file (src/robot/hand_file.cpp), a URDF read by Debian's liburdfdom,
+# whose parser (and its TinyXML) is fuzzed with it, uninstrumented.
+find_package(urdfdom REQUIRED CONFIG PATHS /usr/lib/x86_64-linux-gnu/urdfdom/cmake)
+find_library(PREHEND_resources_LIBRARY prehend_resources PATHS ${PREHEND_BUILD}
+             PATH_SUFFIXES lib src/resources NO_DEFAULT_PATH REQUIRED)
+add_executable(fuzz_hand fuzz_hand.cpp ${ROOT}/src/robot/hand_file.cpp)
+target_include_directories(fuzz_hand PRIVATE ${ROOT}/include ${ROOT}/src)
+target_compile_options(fuzz_hand PRIVATE ${FUZZ_FLAGS})
+target_link_options(fuzz_hand PRIVATE ${FUZZ_FLAGS})
+target_link_libraries(fuzz_hand PRIVATE Eigen3::Eigen urdfdom::urdfdom_model ${PREHEND_resources_LIBRARY})

@@ -168,6 +168,18 @@ TEST_F(HandFileErrors, UnknownNameMissingJointAndMalformedFiles) {
   ASSERT_NE(v, std::string::npos);
   stopped.replace(v, 14, "velocity=\"0\"");
   expect_error(write("stopped.urdf", stopped), "joint 'left_finger': velocity must be positive");
+  // Session 9 (fuzz_hand, tests/fuzz/crashes/hand/): TinyXML, under liburdfdom, read past the end
+  // of its buffer on malformed UTF-8, so the text is checked before it is parsed. A comment with a
+  // stray continuation byte and one with a lead byte cut off at the end of the file; a name in
+  // well-formed UTF-8 still loads.
+  std::string stray = text;
+  stray.insert(stray.find("<robot"), "<!-- \x9d -->\n");
+  expect_error(write("stray.urdf", stray), "is not UTF-8");
+  expect_error(write("cut.urdf", text + "<!-- \xe2\x80"), "byte " + std::to_string(text.size() + 5) + " is not UTF-8");
+  expect_error(write("nul.urdf", text + std::string(1, '\0')), "a NUL byte");
+  std::string named = text;
+  named.insert(named.find("<robot"), "<!-- Barrett\xe2\x80\x99s BH8 -->\n");
+  EXPECT_EQ(load_hand(write("named.urdf", named)).kind, HandKind::kBarrett);
 }
 
 }  // namespace
