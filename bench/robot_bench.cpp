@@ -50,10 +50,11 @@ const std::vector<GraspablePart>& study_parts() {
   return p;
 }
 
-constexpr int kSeedsPerPart = 16;
+// Seed 001's Table 2 protocol: 30-40 starting triplets per component (issue 16); 40.
+constexpr int kSeedsPerPart = 40;
 
 const ConfigurationCollection& collection() {
-  // The study parts x 16 seeds, each with up to 4 DPSO runs until Eq. 7 configures a triplet
+  // The study parts x kSeedsPerPart seeds, each with up to 4 DPSO runs until Eq. 7 configures a triplet
   // not collected before on that part; the successful configurations.
   static const ConfigurationCollection c = [] {
     ConfigurationCollection r = collect_configurations(study_parts(), kSeedsPerPart, options(), 0);
