@@ -360,7 +360,72 @@ struct Ramp {
   }
 };
 
-LiftResult simulate(Run& run, const LiftOptions& o, const Vec3& wrist, const Eigen::Quaterniond& q,
+
+// Where the object is relative to the hand: its centre of mass in the hand frame and its
+// orientation (world; the hand does not turn, so a change of it is a turn in the hand).
+struct InHand {
+  Vec3 com = Vec3::Zero();
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+};
+InHand in_hand(const mjData* d, int object, int hand, const Eigen::Matrix3d& rt) {
+  const Vec3 com(d->xipos[3 * object], d->xipos[3 * object + 1], d->xipos[3 * object + 2]);
+  const Vec3 hand_pos(d->xpos[3 * hand], d->xpos[3 * hand + 1], d->xpos[3 * hand + 2]);
+  const mjtNum* q = d->xquat + 4 * object;
+  return {rt * (com - hand_pos), Eigen::Quaterniond(q[0], q[1], q[2], q[3])};
+}
+
+// Contacts of the object at the end with the hand (`hand_contacts`) and with the table.
+void end_contacts(const mjModel* m, const mjData* d, int object, LiftResult& r) {
+  for (int c = 0; c < d->ncon; ++c) {
+    const int b1 = m->geom_bodyid[d->contact[c].geom1], b2 = m->geom_bodyid[d->contact[c].geom2];
+    if ((b1 == object) == (b2 == object)) continue;
+    if (b1 == 0 || b2 == 0) ++r.table_contacts_at_end;
+    else r.contacts_at_end += 1;
+  }
+}
+
+// The verdict, from the object's centre of mass (session 9; until then from its frame's
+// origin, which on a catalogue object lies at its base: a hammer pinched near its centre of
+// mass that turned 13 deg in the pads moved its origin 5.7 cm but its centre of mass 1.6 cm).
+// Held: the object was carried (its centre of mass rose at least lift - tolerance), it moved
+// less than the tolerance in the hand frame since the end of the closing, and at the end it
+// touches the hand and not the table (a long part pivoting in the hand until its end rests on
+// the table is not held by the hand alone).
+void verdict(const LiftOptions& o, LiftResult& r) {
+  r.held = r.object_rise_m > o.lift_m - o.held_tolerance_m && r.offset_change_m < o.held_tolerance_m &&
+           r.contacts_at_end > 0 && r.table_contacts_at_end == 0;
+  std::ostringstream why;
+  why.precision(3);
+  if (r.contacts_dropped > 0) {
+    // Not a verdict: the engine left contacts out (the buffer above should make this unreachable).
+    r.held = false;
+    why << "MuJoCo dropped contacts (" << r.contacts_dropped << " times): no verdict";
+  } else if (r.held) {
+    return;
+  } else if (r.object_rise_m < o.held_tolerance_m) {
+    why << "the object stayed down (rose " << r.object_rise_m * 100 << " cm)";
+  } else if (r.offset_change_m >= o.held_tolerance_m || r.contacts_at_end == 0) {
+    why << "the object slipped " << r.offset_change_m * 100 << " cm in the hand (rose "
+        << r.object_rise_m * 100 << " cm, turned " << r.turned_deg << " deg, "
+        << r.hold_drift_m * 100 << " cm of it in the hold)";
+  } else if (r.table_contacts_at_end > 0) {
+    why << "the object still leans on the table (rose " << r.object_rise_m * 100 << " cm)";
+  } else {
+    why << "the object rose only " << r.object_rise_m * 100 << " cm";
+  }
+  r.problem = why.str();
+}
+
+double start_overlap(const mjModel* m, const mjData* d, int object) {
+  double deepest = 0;  // the deepest hand-object overlap before anything moves
+  for (int c = 0; c < d->ncon; ++c) {
+    const int b1 = m->geom_bodyid[d->contact[c].geom1], b2 = m->geom_bodyid[d->contact[c].geom2];
+    if ((b1 == object) != (b2 == object) && b1 != 0 && b2 != 0) deepest = std::max(deepest, -d->contact[c].dist);
+  }
+  return deepest;
+}
+
+LiftResult simulate(Run& run, const LiftOptions& o, const Eigen::Quaterniond& q,
                     const std::vector<double>& ctrl, const std::vector<Ramp>& ramps,
                     const std::vector<std::pair<int, int>>& ratchets = {}) {
   const mjModel* m = run.m;
@@ -370,65 +435,40 @@ LiftResult simulate(Run& run, const LiftOptions& o, const Vec3& wrist, const Eig
   const int hand = mj_name2id(m, mjOBJ_BODY, "hand");
   for (std::size_t i = 0; i < ctrl.size(); ++i) d->ctrl[3 + i] = ctrl[i];
   mj_forward(m, d);
-  double start_penetration = 0;  // the deepest hand-object overlap before anything moves
-  for (int c = 0; c < d->ncon; ++c) {
-    const int b1 = m->geom_bodyid[d->contact[c].geom1], b2 = m->geom_bodyid[d->contact[c].geom2];
-    if ((b1 == object) != (b2 == object) && b1 != 0 && b2 != 0)
-      start_penetration = std::max(start_penetration, -d->contact[c].dist);
-  }
-  auto object_pos = [&] { return Vec3(d->xpos[3 * object], d->xpos[3 * object + 1], d->xpos[3 * object + 2]); };
+  LiftResult r;
+  r.start_penetration_m = start_overlap(m, d, object);
   const Eigen::Matrix3d rt = q.normalized().toRotationMatrix().transpose();
-  const Vec3 start = object_pos();
-  Vec3 in_hand0 = Vec3::Zero();
-  const double total = o.close_s + o.lift_s + o.hold_s;
-  const int steps = static_cast<int>(std::ceil(total / o.timestep_s));
-  bool recorded = false;
-  Vec3 hand_pos = wrist;
-  int peak = d->ncon;
+  const InHand start = in_hand(d, object, hand, rt);
+  const Vec3 start_com(d->xipos[3 * object], d->xipos[3 * object + 1], d->xipos[3 * object + 2]);
+  InHand closed, hold;  // at the end of the closing, at the start of the hold
+  const int steps = static_cast<int>(std::ceil((o.close_s + o.lift_s + o.hold_s) / o.timestep_s));
+  bool closed_taken = false, hold_taken = false;
+  r.peak_contacts = d->ncon;
   for (int s = 0; s < steps; ++s) {
     const double t = d->time;
     const double f = std::clamp((t - o.close_s) / o.lift_s, 0.0, 1.0);
-    const Vec3 lift = o.lift_m * f * up;
-    const Vec3 lift_hand = rt * lift;
+    const Vec3 lift_hand = rt * (o.lift_m * f * up);
     for (int k = 0; k < 3; ++k) d->ctrl[k] = lift_hand[k];  // the arm's slides, hand frame
-    hand_pos = Vec3(d->xpos[3 * hand], d->xpos[3 * hand + 1], d->xpos[3 * hand + 2]);
-    if (!recorded && t >= o.close_s) {
-      in_hand0 = rt * (object_pos() - hand_pos);
-      recorded = true;
-    }
-    for (const Ramp& r : ramps) d->ctrl[r.actuator] = r.at(t);
+    if (!closed_taken && t >= o.close_s) closed = in_hand(d, object, hand, rt), closed_taken = true;
+    if (!hold_taken && t >= o.close_s + o.lift_s) hold = in_hand(d, object, hand, rt), hold_taken = true;
+    for (const Ramp& ramp : ramps) d->ctrl[ramp.actuator] = ramp.at(t);
     for (const auto& [act, adr] : ratchets) d->ctrl[act] = std::max(d->ctrl[act], d->qpos[adr]);
     mj_step(m, d);
-    peak = std::max(peak, d->ncon);
+    r.peak_contacts = std::max(r.peak_contacts, d->ncon);
   }
-  LiftResult r;
-  r.peak_contacts = peak;
+  if (!closed_taken) closed = start;
+  if (!hold_taken) hold = closed;
   r.contact_buffer = m->nconmax;
   r.contacts_dropped = d->warning[mjWARN_CONTACTFULL].number + d->warning[mjWARN_CNSTRFULL].number;
   r.simulated_s = d->time;
-  r.start_penetration_m = start_penetration;
-  const Vec3 end = object_pos();
-  r.object_rise_m = (end - start).dot(up);
-  r.offset_change_m = (rt * (end - hand_pos) - in_hand0).norm();
-  for (int c = 0; c < d->ncon; ++c) {
-    const int b1 = m->geom_bodyid[d->contact[c].geom1], b2 = m->geom_bodyid[d->contact[c].geom2];
-    r.contacts_at_end += (b1 == object) != (b2 == object) && m->geom_contype[d->contact[c].geom1] != 0 &&
-                         m->geom_contype[d->contact[c].geom2] != 0;
-  }
-  r.held = r.offset_change_m < o.held_tolerance_m && r.object_rise_m > o.lift_m - o.held_tolerance_m;
-  if (r.contacts_dropped > 0) {
-    // Not a verdict: the engine left contacts out (the buffer above should make this unreachable).
-    r.held = false;
-    r.problem = "MuJoCo dropped contacts (" + std::to_string(r.contacts_dropped) + " times): no verdict";
-  } else if (!r.held) {
-    std::ostringstream why;
-    why.precision(3);
-    if (r.object_rise_m < o.held_tolerance_m)
-      why << "the object stayed down (rose " << r.object_rise_m * 100 << " cm)";
-    else
-      why << "the object slipped " << r.offset_change_m * 100 << " cm in the hand";
-    r.problem = why.str();
-  }
+  const InHand end = in_hand(d, object, hand, rt);
+  const Vec3 end_com(d->xipos[3 * object], d->xipos[3 * object + 1], d->xipos[3 * object + 2]);
+  r.object_rise_m = (end_com - start_com).dot(up);
+  r.offset_change_m = (end.com - closed.com).norm();
+  r.hold_drift_m = (end.com - hold.com).norm();
+  r.turned_deg = end.q.angularDistance(closed.q) * 180 / 3.14159265358979323846;
+  end_contacts(m, d, object, r);
+  verdict(o, r);
   return r;
 }
 
@@ -503,9 +543,13 @@ LiftResult lift_barrett(const geometry::TriangleMesh& object, const robot::Barre
     // The BH8's fingers keep their servo targets at the closed limit from the start (no speed
     // limit: no cited BH8 finger speed; with an uncited 1.0 rad/s the session-8 study lost 3 of the
     // BH8's holds, docs/barrett-hand.md).
-    return simulate(run, o, grasp.wrist_position_m, grasp.orientation, ctrl, {}, ratchets);
+    return simulate(run, o, grasp.orientation, ctrl, {}, ratchets);
   });
 }
+
+// The gripper's finger servo gain, N per m of the target ahead of the finger: a choice, kept
+// from session 5 (no figure for it in franka_description).
+constexpr double kJawKp = 2000;
 
 LiftResult lift_parallel_jaw(const geometry::TriangleMesh& object, const robot::ParallelJawModel& j,
                              const robot::JawPose& grasp, const LiftOptions& o) {
@@ -532,14 +576,27 @@ LiftResult lift_parallel_jaw(const geometry::TriangleMesh& object, const robot::
           << "\" size=\"" << v3(j.pad_half_m) << "\" " << kHandGeom << fr << "/>\n</body>\n";
   }
   s.xml << "</body>\n</worldbody>\n<equality>\n<joint joint1=\"right\" joint2=\"left\" polycoef=\"0 1 0 0 0\"/>\n"
-        << "</equality>\n<actuator>\n" << hand_actuators() << "<position joint=\"left\" kp=\"2000\" ctrllimited=\"true\" ctrlrange=\"0 "
-        << j.max_half_opening_m << "\" forcelimited=\"true\" forcerange=\"" << -j.finger_effort_n << " "
-        << j.finger_effort_n << "\"/>\n</actuator>\n</mujoco>\n";
+        << "</equality>\n<actuator>\n" << hand_actuators();
+  // One drive per finger joint, each clipped at that joint's effort (the hand file gives the
+  // effort per joint, as franka_description does for both finger joints), so each pad presses
+  // with the full effort. The closing target runs on past closed, to -effort / kp, so the servo
+  // is saturated wherever the pads stop: they press with the effort whatever the object's
+  // width (the gripper's grasp is force-controlled). Session 9: with one drive on the left
+  // joint and its target at closed, a pad pressed kp x opening / 2: 5 N on a 5 mm part, 10 N on
+  // the hammer's handle, against 20 N.
+  const double past_closed = -j.finger_effort_n / kJawKp;
+  for (const char* joint : {"left", "right"})
+    s.xml << "<position joint=\"" << joint << "\" kp=\"" << kJawKp << "\" ctrllimited=\"true\" ctrlrange=\""
+          << past_closed << " " << j.max_half_opening_m << "\" forcelimited=\"true\" forcerange=\""
+          << -j.finger_effort_n << " " << j.finger_effort_n << "\"/>\n";
+  s.xml << "</actuator>\n</mujoco>\n";
   return sized_run(s, [&](Run& run) {
     const double q0 = std::clamp(grasp.half_opening_m, 0.0, j.max_half_opening_m);
     run.d->qpos[run.m->jnt_qposadr[mj_name2id(run.m, mjOBJ_JOINT, "left")]] = q0;
     run.d->qpos[run.m->jnt_qposadr[mj_name2id(run.m, mjOBJ_JOINT, "right")]] = q0;
-    return simulate(run, o, grasp.wrist_position_m, grasp.orientation, {q0}, {{3, q0, 0.0, j.finger_velocity_mps}});
+    const double to = -j.finger_effort_n / kJawKp;
+    return simulate(run, o, grasp.orientation, {q0, q0},
+                    {{3, q0, to, j.finger_velocity_mps}, {4, q0, to, j.finger_velocity_mps}});
   });
 }
 

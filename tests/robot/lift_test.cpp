@@ -75,6 +75,72 @@ TEST(Lift, GripperClosingAtItsRatedSpeedDoesNotKnockAStandingBarOver) {
   EXPECT_LT(struck.object_rise_m, 0.05) << struck.problem;
 }
 
+// Session 9, traced on the study (wrench_009, pliers_018: 5 mm parts): the gripper's one drive
+// on the left finger, its target at closed, pressed kp x opening / 2 per pad: 5 N on a 5 mm part.
+// Each finger joint now has its own drive at the hand file's effort, past closed: each pad
+// presses 20 N whatever the width. A 1 kg plate 6 mm thick, pinched 7 cm up: 2 x 0.6 x 20 N =
+// 24 N of friction holds its 9.8 N (the old drive's 2 x 0.6 x 3 N = 3.6 N let it fall).
+TEST(Lift, GripperPressesAThinPartWithItsFullEffort) {
+  const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
+  robot::JawPose pose;
+  pose.orientation = from_above();
+  pose.wrist_position_m = Vec3(0, 0, 0.07 + jaw.pad_centre_m);
+  pose.half_opening_m = 0.003 + 0.005;
+  LiftOptions o;
+  o.object_mass_kg = 1.0;
+  const LiftResult r = lift_parallel_jaw(box(Vec3(0.006, 0.05, 0.1)), jaw, pose, o);
+  EXPECT_TRUE(r.held) << r.problem;
+  EXPECT_GT(r.object_rise_m, 0.08);
+}
+
+// The verdict is taken at the object's centre of mass, not at its frame's origin (session 9:
+// the catalogue's origins lie at the objects' bases; a hammer that turned 13 deg in the pads had
+// moved its origin 5.7 cm, its centre of mass 1.6 cm). A 3 x 3 x 30 cm bar standing on the table
+// (its frame's origin at its base), pinched from the side 25 cm up with the pads' midpoint 2 cm
+// off its axis: the first pad tilts it, and lifted it swings a few degrees in the pads to hang
+// under them. Its centre of mass moved under 1 cm in the hand; its base, 25 cm below the pads,
+// more than the 2 cm tolerance (the old measure: "slipped 2.28 cm").
+TEST(Lift, AStandingBarThatSwingsAFewDegreesInThePadsIsHeld) {
+  const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
+  Eigen::Matrix3d r;
+  r.col(0) = Vec3::UnitZ();
+  r.col(1) = Vec3::UnitX();
+  r.col(2) = Vec3::UnitY();  // from the side: hand +z = world +y
+  robot::JawPose pose;
+  pose.orientation = Eigen::Quaterniond(r);
+  pose.wrist_position_m = Vec3(0.020, -jaw.pad_centre_m, 0.25);
+  pose.half_opening_m = 0.04;
+  const LiftResult lift = lift_parallel_jaw(box(Vec3(0.03, 0.03, 0.30)), jaw, pose);
+  EXPECT_TRUE(lift.held) << lift.problem;
+  EXPECT_LT(lift.offset_change_m, 0.01);
+  EXPECT_GT(lift.turned_deg * kPi / 180 * 0.25, 0.02) << "the base's arc: turned " << lift.turned_deg << " deg";
+}
+
+// A 1 kg bar, 3 x 3 x 60 cm, lying on the table, pinched from above 4 cm from its centre: the
+// gravity torque (9.8 N x 4 cm) exceeds the pads' torsional friction, so the bar pivots in the
+// pads until its far end rests on the table. Its centre of mass rose and barely moved in the
+// hand, but the table still bears it: not held.
+TEST(Lift, ABarThatPivotsInThePadsOntoTheTableIsNotHeld) {
+  const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
+  Eigen::Matrix3d r;
+  r.col(0) = -Vec3::UnitX();
+  r.col(1) = Vec3::UnitY();  // closing across the bar
+  r.col(2) = -Vec3::UnitZ();
+  robot::JawPose pose;
+  pose.orientation = Eigen::Quaterniond(r);
+  pose.wrist_position_m = Vec3(0.04, 0, 0.015 + jaw.pad_centre_m);
+  pose.half_opening_m = 0.015 + 0.005;
+  LiftOptions o;
+  o.object_mass_kg = 1.0;
+  const LiftResult lift = lift_parallel_jaw(geometry::make_box(Vec3(0.60, 0.03, 0.03), Vec3(0, 0, 0.015)), jaw, pose, o);
+  EXPECT_FALSE(lift.held);
+  EXPECT_GT(lift.table_contacts_at_end, 0) << lift.problem;
+  EXPECT_GT(lift.turned_deg, 5.0) << lift.problem;
+  EXPECT_GT(lift.object_rise_m, 0.08);  // risen as far as a held object
+  EXPECT_LT(lift.offset_change_m, 0.02) << "the turn about a point 4 cm from the centre of mass";
+  EXPECT_NE(lift.problem.find("table"), std::string::npos) << lift.problem;
+}
+
 // The same pinch lowered 8 cm: the pads' centres would be 1 cm under the table. The table stops
 // the hand (it collides with the hand, not only with the object), so the box stays down.
 TEST(Lift, GripperCannotReachThroughTheTable) {

@@ -2,7 +2,8 @@
 // object from its mesh and the hand from its hand file in MuJoCo (src/simulation/mujoco_lift.cpp;
 // callers never see mjModel), the fingers closing with their torque (or force) limits, then the
 // hand lifting the object 10 cm against gravity and holding it for 2 s. Held = the object is
-// still in the hand at the end.
+// still in the hand at the end: its centre of mass rose with the hand, it touches the hand and
+// not the table, and it did not move in the hand during the hold.
 //
 // Frame: the object's frame (metres) is MuJoCo's world frame; gravity along -up. The object rests
 // on a table under its lowest point, which the hand collides with too; the hand rides on three
@@ -29,7 +30,8 @@ struct LiftOptions {
   double friction = 0.6;       // sliding friction, hand on object (seed 001's mu)
   double gravity_mps2 = 9.80665;
   geometry::Vec3 up = geometry::Vec3::UnitZ();  // the object frame's up (gravity along -up)
-  double held_tolerance_m = 0.02;  // held: the object moved with the hand within this
+  double held_tolerance_m = 0.02;  // held: risen lift - this, and moved less than this in the
+                                   // hand during the hold
   // The object's collision shape: 1 = MuJoCo's mesh geom, which collides as the convex hull of
   // the whole mesh (fills handles and cavities); k > 1 = k convex pieces, each the hull of one
   // cluster of the surface (k-means of the triangles' centroids) thickened 3 mm inwards.
@@ -40,10 +42,14 @@ struct LiftOptions {
 
 struct LiftResult {
   bool held = false;
+  // Measured at the object's centre of mass (session 9; before, at its frame's origin).
   double object_rise_m = 0;     // along up, from the start to the end of the hold
-  double offset_change_m = 0;   // the object's position in the hand frame: end of hold vs
-                                // end of closing
+  double offset_change_m = 0;   // the centre of mass in the hand frame: end of hold vs end of
+                                // closing (the slip over lift and hold)
+  double hold_drift_m = 0;      // the same over the hold alone (still slipping at the end?)
+  double turned_deg = 0;        // the object's turn in the hand, end of closing to end of hold
   int contacts_at_end = 0;      // hand-object contacts at the end
+  int table_contacts_at_end = 0;  // object-table contacts at the end (the table still bears it)
   double start_penetration_m = 0;  // the deepest hand-object overlap at the start (the planned
                                    // pose inside the object's collision shape; MuJoCo pushes out)
   double simulated_s = 0;
