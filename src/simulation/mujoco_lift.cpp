@@ -386,33 +386,40 @@ void end_contacts(const mjModel* m, const mjData* d, int object, LiftResult& r) 
 
 // The verdict, from the object's centre of mass (session 9; until then from its frame's
 // origin, which on a catalogue object lies at its base: a hammer pinched near its centre of
-// mass that turned 13 deg in the pads moved its origin 5.7 cm but its centre of mass 1.6 cm).
-// Held: the object was carried (its centre of mass rose at least lift - tolerance), it moved
-// less than the tolerance in the hand frame since the end of the closing, and at the end it
-// touches the hand and not the table (a long part pivoting in the hand until its end rests on
-// the table is not held by the hand alone).
+// mass that turned 13 deg in the pads moved its origin 5.7 cm, its centre of mass 1.6 cm).
+// Held, the "still held" after the lift and the 2 s hold: the object was carried (its
+// centre of mass rose at least lift - tolerance: a part sliding down in the hand fails here),
+// it is at rest in the hand over the hold (its centre of mass moved less than the tolerance in
+// the hand frame), and at the end it touches the hand and not the table (a long part pivoting
+// in the hand until its end rests on the table is not held by the hand alone). A turn in the
+// hand that comes to rest, as a bucket swinging under its bail, is reported (turned_deg,
+// offset_change_m), not a failure. A hand that starts inside the object beyond
+// start_overlap_limit_m gets no verdict: MuJoCo pushes the overlap out with forces the
+// drives cannot give, and a real hand would have struck the object on its way.
 void verdict(const LiftOptions& o, LiftResult& r) {
-  r.held = r.object_rise_m > o.lift_m - o.held_tolerance_m && r.offset_change_m < o.held_tolerance_m &&
+  r.held = r.object_rise_m > o.lift_m - o.held_tolerance_m && r.hold_drift_m < o.held_tolerance_m &&
            r.contacts_at_end > 0 && r.table_contacts_at_end == 0;
   std::ostringstream why;
   why.precision(3);
   if (r.contacts_dropped > 0) {
     // Not a verdict: the engine left contacts out (the buffer above should make this unreachable).
-    r.held = false;
     why << "MuJoCo dropped contacts (" << r.contacts_dropped << " times): no verdict";
+  } else if (r.start_penetration_m > o.start_overlap_limit_m) {
+    why << "the hand starts " << r.start_penetration_m * 1000 << " mm inside the object: no verdict";
   } else if (r.held) {
     return;
   } else if (r.object_rise_m < o.held_tolerance_m) {
     why << "the object stayed down (rose " << r.object_rise_m * 100 << " cm)";
-  } else if (r.offset_change_m >= o.held_tolerance_m || r.contacts_at_end == 0) {
+  } else if (r.object_rise_m <= o.lift_m - o.held_tolerance_m || r.contacts_at_end == 0) {
     why << "the object slipped " << r.offset_change_m * 100 << " cm in the hand (rose "
-        << r.object_rise_m * 100 << " cm, turned " << r.turned_deg << " deg, "
-        << r.hold_drift_m * 100 << " cm of it in the hold)";
+        << r.object_rise_m * 100 << " cm, turned " << r.turned_deg << " deg)";
   } else if (r.table_contacts_at_end > 0) {
     why << "the object still leans on the table (rose " << r.object_rise_m * 100 << " cm)";
   } else {
-    why << "the object rose only " << r.object_rise_m * 100 << " cm";
+    why << "the object was still slipping in the hand during the hold (" << r.hold_drift_m * 100
+        << " cm)";
   }
+  r.held = false;
   r.problem = why.str();
 }
 

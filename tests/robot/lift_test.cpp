@@ -162,7 +162,12 @@ TEST(Lift, ReportsAPoseThatStartsInsideTheObject) {
   pose.orientation = from_above();
   pose.wrist_position_m = Vec3(0, 0, 0.07 + jaw.pad_centre_m);
   pose.half_opening_m = 0.015;  // the pads' faces 1 cm inside the 5 cm box
-  EXPECT_GT(lift_parallel_jaw(box(Vec3(0.05, 0.05, 0.1)), jaw, pose).start_penetration_m, 0.005);
+  const LiftResult inside = lift_parallel_jaw(box(Vec3(0.05, 0.05, 0.1)), jaw, pose);
+  EXPECT_GT(inside.start_penetration_m, 0.005);
+  // Session 9: no verdict from a start inside the object (it was "held": MuJoCo pushed the pads
+  // out and they squeezed the box).
+  EXPECT_FALSE(inside.held);
+  EXPECT_NE(inside.problem.find("inside the object"), std::string::npos) << inside.problem;
   pose.half_opening_m = 0.03;
   EXPECT_LT(lift_parallel_jaw(box(Vec3(0.05, 0.05, 0.1)), jaw, pose).start_penetration_m, 1e-3);
 }

@@ -3,7 +3,7 @@
 // callers never see mjModel), the fingers closing with their torque (or force) limits, then the
 // hand lifting the object 10 cm against gravity and holding it for 2 s. Held = the object is
 // still in the hand at the end: its centre of mass rose with the hand, it touches the hand and
-// not the table, and it did not move in the hand during the hold.
+// not the table, and it did not move in the hand during the hold (mujoco_lift.cpp, verdict()).
 //
 // Frame: the object's frame (metres) is MuJoCo's world frame; gravity along -up. The object rests
 // on a table under its lowest point, which the hand collides with too; the hand rides on three
@@ -32,6 +32,10 @@ struct LiftOptions {
   geometry::Vec3 up = geometry::Vec3::UnitZ();  // the object frame's up (gravity along -up)
   double held_tolerance_m = 0.02;  // held: risen lift - this, and moved less than this in the
                                    // hand during the hold
+  // A start deeper inside the object's collision shape gets no verdict: the planners' 2 mm
+  // penetration tolerance (hand_configuration.h, parallel_jaw.h) plus the 4 mm by which a
+  // collision piece may stand proud of the surface (its flatness bound, mujoco_lift.cpp).
+  double start_overlap_limit_m = 0.006;
   // The object's collision shape: 1 = MuJoCo's mesh geom, which collides as the convex hull of
   // the whole mesh (fills handles and cavities); k > 1 = k convex pieces, each the hull of one
   // cluster of the surface (k-means of the triangles' centroids) thickened 3 mm inwards.
