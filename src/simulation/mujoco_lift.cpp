@@ -231,6 +231,16 @@ std::string size_xml(long contacts) {
   return "<size nconmax=\"" + std::to_string(contacts) + "\" njmax=\"" + std::to_string(4 * contacts + 32) + "\"/>";
 }
 
+// MuJoCo's soft contacts let a grip creep under a load well inside the friction cone, at a rate
+// that falls as the friction constraints' impedance ratio rises (MuJoCo's impratio: above 1 the
+// friction forces are "harder" than the normal ones, which prevents slip without raising the
+// friction coefficient). Session 9: a 30 cm bar pinched 2 cm from its centre of mass (a gravity
+// torque of 0.06 N m against the pads' 0.2 N m of torsional friction alone, so Coulomb friction
+// holds it still) turned 4.8 deg in the pads at impratio 5 (sessions 5-8), 1.3 at 20, 0.25 at
+// 100; the study's mug and hammer pinches kept turning through the hold. 100 is a choice (the
+// value MuJoCo Menagerie's quadrupeds use against foot slip, mujoco_menagerie issue 45).
+constexpr double kImpRatio = 100;
+
 // Asset, table and free object; the hand (with `hand_geoms` geoms) is appended by the caller.
 void object_xml(Scene& s, const geometry::TriangleMesh& mesh, const LiftOptions& o, int hand_geoms) {
   const Vec3 up = o.up.normalized();
@@ -258,7 +268,7 @@ void object_xml(Scene& s, const geometry::TriangleMesh& mesh, const LiftOptions&
   s.xml.precision(10);
   s.xml << "<mujoco model=\"lift\">\n<compiler angle=\"radian\" inertiafromgeom=\"auto\"/>\n"
         << "<option timestep=\"" << o.timestep_s << "\" gravity=\"" << v3(g)
-        << "\" cone=\"elliptic\" impratio=\"5\"/>\n"
+        << "\" cone=\"elliptic\" impratio=\"" << kImpRatio << "\"/>\n"
         << kSizeMarker << "\n<asset>\n";
   s.contact_bound = contact_bound(static_cast<long>(parts.size()), hand_geoms);
   for (std::size_t p = 0; p < parts.size(); ++p) {

@@ -96,10 +96,10 @@ TEST(Lift, GripperPressesAThinPartWithItsFullEffort) {
 // The verdict is taken at the object's centre of mass, not at its frame's origin (session 9:
 // the catalogue's origins lie at the objects' bases; a hammer that turned 13 deg in the pads had
 // moved its origin 5.7 cm, its centre of mass 1.6 cm). A 3 x 3 x 30 cm bar standing on the table
-// (its frame's origin at its base), pinched from the side 25 cm up with the pads' midpoint 2 cm
+// (its frame's origin at its base), pinched from the side 25 cm up with the pads' midpoint 2.5 cm
 // off its axis: the first pad tilts it, and lifted it swings a few degrees in the pads to hang
-// under them. Its centre of mass moved under 1 cm in the hand; its base, 25 cm below the pads,
-// more than the 2 cm tolerance (the old measure: "slipped 2.28 cm").
+// under them. Its centre of mass moved about 1 cm in the hand; its base, 25 cm below the pads,
+// more than the 2 cm tolerance (the old measure, on main: "slipped 2.8 cm").
 TEST(Lift, AStandingBarThatSwingsAFewDegreesInThePadsIsHeld) {
   const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
   Eigen::Matrix3d r;
@@ -108,11 +108,11 @@ TEST(Lift, AStandingBarThatSwingsAFewDegreesInThePadsIsHeld) {
   r.col(2) = Vec3::UnitY();  // from the side: hand +z = world +y
   robot::JawPose pose;
   pose.orientation = Eigen::Quaterniond(r);
-  pose.wrist_position_m = Vec3(0.020, -jaw.pad_centre_m, 0.25);
+  pose.wrist_position_m = Vec3(0.025, -jaw.pad_centre_m, 0.25);
   pose.half_opening_m = 0.04;
   const LiftResult lift = lift_parallel_jaw(box(Vec3(0.03, 0.03, 0.30)), jaw, pose);
   EXPECT_TRUE(lift.held) << lift.problem;
-  EXPECT_LT(lift.offset_change_m, 0.01);
+  EXPECT_LT(lift.offset_change_m, 0.015);
   EXPECT_GT(lift.turned_deg * kPi / 180 * 0.25, 0.02) << "the base's arc: turned " << lift.turned_deg << " deg";
 }
 
@@ -139,6 +139,27 @@ TEST(Lift, ABarThatPivotsInThePadsOntoTheTableIsNotHeld) {
   EXPECT_GT(lift.object_rise_m, 0.08);  // risen as far as a held object
   EXPECT_LT(lift.offset_change_m, 0.02) << "the turn about a point 4 cm from the centre of mass";
   EXPECT_NE(lift.problem.find("table"), std::string::npos) << lift.problem;
+}
+
+// Session 9: MuJoCo's soft contacts let a grip creep under a load far inside the friction cone.
+// A 3 x 3 x 30 cm bar lying on the table, pinched from above 2 cm from its centre of mass: the
+// gravity torque (0.3 kg x g x 2 cm = 0.06 N m) is a third of the pads' torsional friction
+// alone (2 x 0.005 m x 20 N), so Coulomb friction holds it still. At sessions 5-8's impratio 5 it
+// turned 4.8 deg in the pads.
+TEST(Lift, AGripWellInsideItsFrictionConeDoesNotCreep) {
+  const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
+  Eigen::Matrix3d r;
+  r.col(0) = -Vec3::UnitX();
+  r.col(1) = Vec3::UnitY();  // closing across the bar
+  r.col(2) = -Vec3::UnitZ();
+  robot::JawPose pose;
+  pose.orientation = Eigen::Quaterniond(r);
+  pose.wrist_position_m = Vec3(0.02, 0, 0.015 + jaw.pad_centre_m);
+  pose.half_opening_m = 0.02;
+  const LiftResult lift = lift_parallel_jaw(geometry::make_box(Vec3(0.30, 0.03, 0.03), Vec3(0, 0, 0.015)), jaw, pose);
+  EXPECT_TRUE(lift.held) << lift.problem;
+  EXPECT_LT(lift.turned_deg, 0.5);
+  EXPECT_LT(lift.offset_change_m, 0.001);
 }
 
 // The same pinch lowered 8 cm: the pads' centres would be 1 cm under the table. The table stops
