@@ -599,8 +599,8 @@ LiftResult lift_parallel_jaw(const geometry::TriangleMesh& object, const robot::
   // with the full effort. The closing target runs on past closed, to -effort / kp, so the servo
   // is saturated wherever the pads stop: they press with the effort whatever the object's
   // width (the gripper's grasp is force-controlled). Session 9: with one drive on the left
-  // joint and its target at closed, a pad pressed kp x opening / 2: 5 N on a 5 mm part, 10 N on
-  // the hammer's handle, against 20 N.
+  // joint and its target at closed, a pad pressed min(kp x half-opening, effort) / 2: 2.5 N on a
+  // 5 mm part, at most 10 N (measured on the hammer's handle), against 20 N.
   const double past_closed = -j.finger_effort_n / kJawKp;
   for (const char* joint : {"left", "right"})
     s.xml << "<position joint=\"" << joint << "\" kp=\"" << kJawKp << "\" ctrllimited=\"true\" ctrlrange=\""

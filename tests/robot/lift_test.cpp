@@ -75,8 +75,8 @@ TEST(Lift, GripperClosingAtItsRatedSpeedDoesNotKnockAStandingBarOver) {
   EXPECT_LT(struck.object_rise_m, 0.05) << struck.problem;
 }
 
-// Session 9, traced on the study (wrench_009, pliers_018: 5 mm parts): the gripper's one drive
-// on the left finger, its target at closed, pressed kp x opening / 2 per pad: 5 N on a 5 mm part.
+// Session 9, traced on the study: the gripper's one drive on the left finger, its target at
+// closed, pressed min(kp x half-opening, 20 N) / 2 per pad: 2.5 N on a 5 mm part, at most 10 N.
 // Each finger joint now has its own drive at the hand file's effort, past closed: each pad
 // presses 20 N whatever the width. A 1 kg plate 6 mm thick, pinched 7 cm up: 2 x 0.6 x 20 N =
 // 24 N of friction holds its 9.8 N (the old drive's 2 x 0.6 x 3 N = 3.6 N let it fall).
