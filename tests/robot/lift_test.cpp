@@ -47,6 +47,20 @@ TEST(Lift, ParallelJawPinchOnABoxHolds) {
   EXPECT_NEAR(r.simulated_s, 3.5, 0.01);
 }
 
+// From the side (hand +z = world +y), closing along world x, the pads 25 cm up, their midpoint
+// `off_axis` along x from the standing 3 x 3 x 30 cm bar's axis, open 4 cm.
+robot::JawPose side_pinch_25cm_up(const robot::ParallelJawModel& jaw, double off_axis) {
+  Eigen::Matrix3d r;
+  r.col(0) = Vec3::UnitZ();
+  r.col(1) = Vec3::UnitX();
+  r.col(2) = Vec3::UnitY();
+  robot::JawPose pose;
+  pose.orientation = Eigen::Quaterniond(r);
+  pose.wrist_position_m = Vec3(off_axis, -jaw.pad_centre_m, 0.25);
+  pose.half_opening_m = 0.04;
+  return pose;
+}
+
 // Session 8, traced on the end-to-end study (hammer_008, standing on its handle's end, the
 // gripper from the side in 4 of 5 views: the hammer was knocked over, "stayed down (rose 1.77
 // cm)"): the pads were driven straight to closed and reached 3-4 m/s, so the first pad to touch
@@ -58,14 +72,7 @@ TEST(Lift, ParallelJawPinchOnABoxHolds) {
 TEST(Lift, GripperClosingAtItsRatedSpeedDoesNotKnockAStandingBarOver) {
   robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
   EXPECT_NEAR(jaw.finger_velocity_mps, 0.2, 1e-12);
-  Eigen::Matrix3d r;
-  r.col(0) = Vec3::UnitZ();
-  r.col(1) = Vec3::UnitX();
-  r.col(2) = Vec3::UnitY();  // from the side: hand +z = world +y
-  robot::JawPose pose;
-  pose.orientation = Eigen::Quaterniond(r);
-  pose.wrist_position_m = Vec3(0.010, -jaw.pad_centre_m, 0.25);
-  pose.half_opening_m = 0.04;
+  const robot::JawPose pose = side_pinch_25cm_up(jaw, 0.010);
   const geometry::TriangleMesh bar = box(Vec3(0.03, 0.03, 0.30));
   const LiftResult held = lift_parallel_jaw(bar, jaw, pose);
   EXPECT_TRUE(held.held) << held.problem;
@@ -102,25 +109,15 @@ TEST(Lift, GripperPressesAThinPartWithItsFullEffort) {
 // more than the 2 cm tolerance (the old measure, on main: "slipped 2.8 cm").
 TEST(Lift, AStandingBarThatSwingsAFewDegreesInThePadsIsHeld) {
   const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
-  Eigen::Matrix3d r;
-  r.col(0) = Vec3::UnitZ();
-  r.col(1) = Vec3::UnitX();
-  r.col(2) = Vec3::UnitY();  // from the side: hand +z = world +y
-  robot::JawPose pose;
-  pose.orientation = Eigen::Quaterniond(r);
-  pose.wrist_position_m = Vec3(0.025, -jaw.pad_centre_m, 0.25);
-  pose.half_opening_m = 0.04;
-  const LiftResult lift = lift_parallel_jaw(box(Vec3(0.03, 0.03, 0.30)), jaw, pose);
+  const LiftResult lift = lift_parallel_jaw(box(Vec3(0.03, 0.03, 0.30)), jaw, side_pinch_25cm_up(jaw, 0.025));
   EXPECT_TRUE(lift.held) << lift.problem;
   EXPECT_LT(lift.offset_change_m, 0.015);
   EXPECT_GT(lift.turned_deg * kPi / 180 * 0.25, 0.02) << "the base's arc: turned " << lift.turned_deg << " deg";
 }
 
-// A 1 kg bar, 3 x 3 x 60 cm, lying on the table, pinched from above 4 cm from its centre: the
-// gravity torque (9.8 N x 4 cm) exceeds the pads' torsional friction, so the bar pivots in the
-// pads until its far end rests on the table. Its centre of mass rose and barely moved in the
-// hand, but the table still bears it: not held.
-TEST(Lift, ABarThatPivotsInThePadsOntoTheTableIsNotHeld) {
+// The gripper from above a 3 x 3 cm bar of `length` lying on the table along x, its pads across
+// the bar `from_centre` along it from the bar's centre (its centre of mass), 5 mm clear of it.
+LiftResult pinch_lying_bar(double length, double from_centre, const LiftOptions& o = {}) {
   const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
   Eigen::Matrix3d r;
   r.col(0) = -Vec3::UnitX();
@@ -128,11 +125,19 @@ TEST(Lift, ABarThatPivotsInThePadsOntoTheTableIsNotHeld) {
   r.col(2) = -Vec3::UnitZ();
   robot::JawPose pose;
   pose.orientation = Eigen::Quaterniond(r);
-  pose.wrist_position_m = Vec3(0.04, 0, 0.015 + jaw.pad_centre_m);
+  pose.wrist_position_m = Vec3(from_centre, 0, 0.015 + jaw.pad_centre_m);
   pose.half_opening_m = 0.015 + 0.005;
+  return lift_parallel_jaw(geometry::make_box(Vec3(length, 0.03, 0.03), Vec3(0, 0, 0.015)), jaw, pose, o);
+}
+
+// A 1 kg bar, 3 x 3 x 60 cm, lying on the table, pinched from above 4 cm from its centre: the
+// gravity torque (9.8 N x 4 cm) exceeds the pads' torsional friction, so the bar pivots in the
+// pads until its far end rests on the table. Its centre of mass rose and barely moved in the
+// hand, but the table still bears it: not held.
+TEST(Lift, ABarThatPivotsInThePadsOntoTheTableIsNotHeld) {
   LiftOptions o;
   o.object_mass_kg = 1.0;
-  const LiftResult lift = lift_parallel_jaw(geometry::make_box(Vec3(0.60, 0.03, 0.03), Vec3(0, 0, 0.015)), jaw, pose, o);
+  const LiftResult lift = pinch_lying_bar(0.60, 0.04, o);
   EXPECT_FALSE(lift.held);
   EXPECT_GT(lift.table_contacts_at_end, 0) << lift.problem;
   EXPECT_GT(lift.turned_deg, 5.0) << lift.problem;
@@ -147,16 +152,7 @@ TEST(Lift, ABarThatPivotsInThePadsOntoTheTableIsNotHeld) {
 // alone (2 x 0.005 m x 20 N), so Coulomb friction holds it still. At sessions 5-8's impratio 5 it
 // turned 4.8 deg in the pads.
 TEST(Lift, AGripWellInsideItsFrictionConeDoesNotCreep) {
-  const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
-  Eigen::Matrix3d r;
-  r.col(0) = -Vec3::UnitX();
-  r.col(1) = Vec3::UnitY();  // closing across the bar
-  r.col(2) = -Vec3::UnitZ();
-  robot::JawPose pose;
-  pose.orientation = Eigen::Quaterniond(r);
-  pose.wrist_position_m = Vec3(0.02, 0, 0.015 + jaw.pad_centre_m);
-  pose.half_opening_m = 0.02;
-  const LiftResult lift = lift_parallel_jaw(geometry::make_box(Vec3(0.30, 0.03, 0.03), Vec3(0, 0, 0.015)), jaw, pose);
+  const LiftResult lift = pinch_lying_bar(0.30, 0.02);
   EXPECT_TRUE(lift.held) << lift.problem;
   EXPECT_LT(lift.turned_deg, 0.5);
   EXPECT_LT(lift.offset_change_m, 0.001);
