@@ -47,6 +47,20 @@ TEST(Lift, ParallelJawPinchOnABoxHolds) {
   EXPECT_NEAR(r.simulated_s, 3.5, 0.01);
 }
 
+// From the side (hand +z = world +y), closing along world x, the pads 25 cm up, their midpoint
+// `off_axis` along x from the standing 3 x 3 x 30 cm bar's axis, open 4 cm.
+robot::JawPose side_pinch_25cm_up(const robot::ParallelJawModel& jaw, double off_axis) {
+  Eigen::Matrix3d r;
+  r.col(0) = Vec3::UnitZ();
+  r.col(1) = Vec3::UnitX();
+  r.col(2) = Vec3::UnitY();
+  robot::JawPose pose;
+  pose.orientation = Eigen::Quaterniond(r);
+  pose.wrist_position_m = Vec3(off_axis, -jaw.pad_centre_m, 0.25);
+  pose.half_opening_m = 0.04;
+  return pose;
+}
+
 // Session 8, traced on the end-to-end study (hammer_008, standing on its handle's end, the
 // gripper from the side in 4 of 5 views: the hammer was knocked over, "stayed down (rose 1.77
 // cm)"): the pads were driven straight to closed and reached 3-4 m/s, so the first pad to touch
@@ -58,14 +72,7 @@ TEST(Lift, ParallelJawPinchOnABoxHolds) {
 TEST(Lift, GripperClosingAtItsRatedSpeedDoesNotKnockAStandingBarOver) {
   robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
   EXPECT_NEAR(jaw.finger_velocity_mps, 0.2, 1e-12);
-  Eigen::Matrix3d r;
-  r.col(0) = Vec3::UnitZ();
-  r.col(1) = Vec3::UnitX();
-  r.col(2) = Vec3::UnitY();  // from the side: hand +z = world +y
-  robot::JawPose pose;
-  pose.orientation = Eigen::Quaterniond(r);
-  pose.wrist_position_m = Vec3(0.010, -jaw.pad_centre_m, 0.25);
-  pose.half_opening_m = 0.04;
+  const robot::JawPose pose = side_pinch_25cm_up(jaw, 0.010);
   const geometry::TriangleMesh bar = box(Vec3(0.03, 0.03, 0.30));
   const LiftResult held = lift_parallel_jaw(bar, jaw, pose);
   EXPECT_TRUE(held.held) << held.problem;
@@ -73,6 +80,82 @@ TEST(Lift, GripperClosingAtItsRatedSpeedDoesNotKnockAStandingBarOver) {
   const LiftResult struck = lift_parallel_jaw(bar, jaw, pose);
   EXPECT_FALSE(struck.held);
   EXPECT_LT(struck.object_rise_m, 0.05) << struck.problem;
+}
+
+// Session 9, traced on the study: the gripper's one drive on the left finger, its target at
+// closed, pressed min(kp x half-opening, 20 N) / 2 per pad: 2.5 N on a 5 mm part, at most 10 N.
+// Each finger joint now has its own drive at the hand file's effort, past closed: each pad
+// presses 20 N whatever the width. A 1 kg plate 6 mm thick, pinched 7 cm up: 2 x 0.6 x 20 N =
+// 24 N of friction holds its 9.8 N (the old drive's 2 x 0.6 x 3 N = 3.6 N let it fall).
+TEST(Lift, GripperPressesAThinPartWithItsFullEffort) {
+  const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
+  robot::JawPose pose;
+  pose.orientation = from_above();
+  pose.wrist_position_m = Vec3(0, 0, 0.07 + jaw.pad_centre_m);
+  pose.half_opening_m = 0.003 + 0.005;
+  LiftOptions o;
+  o.object_mass_kg = 1.0;
+  const LiftResult r = lift_parallel_jaw(box(Vec3(0.006, 0.05, 0.1)), jaw, pose, o);
+  EXPECT_TRUE(r.held) << r.problem;
+  EXPECT_GT(r.object_rise_m, 0.08);
+}
+
+// The verdict is taken at the object's centre of mass, not at its frame's origin (session 9:
+// the catalogue's origins lie at the objects' bases; a hammer that turned 13 deg in the pads had
+// moved its origin 5.7 cm, its centre of mass 1.6 cm). A 3 x 3 x 30 cm bar standing on the table
+// (its frame's origin at its base), pinched from the side 25 cm up with the pads' midpoint 2.5 cm
+// off its axis: the first pad tilts it, and lifted it swings a few degrees in the pads to hang
+// under them. Its centre of mass moved about 1 cm in the hand; its base, 25 cm below the pads,
+// more than the 2 cm tolerance (the old measure, on main: "slipped 2.8 cm").
+TEST(Lift, AStandingBarThatSwingsAFewDegreesInThePadsIsHeld) {
+  const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
+  const LiftResult lift = lift_parallel_jaw(box(Vec3(0.03, 0.03, 0.30)), jaw, side_pinch_25cm_up(jaw, 0.025));
+  EXPECT_TRUE(lift.held) << lift.problem;
+  EXPECT_LT(lift.offset_change_m, 0.015);
+  EXPECT_GT(lift.turned_deg * kPi / 180 * 0.25, 0.02) << "the base's arc: turned " << lift.turned_deg << " deg";
+}
+
+// The gripper from above a 3 x 3 cm bar of `length` lying on the table along x, its pads across
+// the bar `from_centre` along it from the bar's centre (its centre of mass), 5 mm clear of it.
+LiftResult pinch_lying_bar(double length, double from_centre, const LiftOptions& o = {}) {
+  const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
+  Eigen::Matrix3d r;
+  r.col(0) = -Vec3::UnitX();
+  r.col(1) = Vec3::UnitY();  // closing across the bar
+  r.col(2) = -Vec3::UnitZ();
+  robot::JawPose pose;
+  pose.orientation = Eigen::Quaterniond(r);
+  pose.wrist_position_m = Vec3(from_centre, 0, 0.015 + jaw.pad_centre_m);
+  pose.half_opening_m = 0.015 + 0.005;
+  return lift_parallel_jaw(geometry::make_box(Vec3(length, 0.03, 0.03), Vec3(0, 0, 0.015)), jaw, pose, o);
+}
+
+// A 1 kg bar, 3 x 3 x 60 cm, lying on the table, pinched from above 4 cm from its centre: the
+// gravity torque (9.8 N x 4 cm) exceeds the pads' torsional friction, so the bar pivots in the
+// pads until its far end rests on the table. Its centre of mass rose and barely moved in the
+// hand, but the table still bears it: not held.
+TEST(Lift, ABarThatPivotsInThePadsOntoTheTableIsNotHeld) {
+  LiftOptions o;
+  o.object_mass_kg = 1.0;
+  const LiftResult lift = pinch_lying_bar(0.60, 0.04, o);
+  EXPECT_FALSE(lift.held);
+  EXPECT_GT(lift.table_contacts_at_end, 0) << lift.problem;
+  EXPECT_GT(lift.turned_deg, 5.0) << lift.problem;
+  EXPECT_GT(lift.object_rise_m, 0.08);  // risen as far as a held object
+  EXPECT_LT(lift.offset_change_m, 0.02) << "the turn about a point 4 cm from the centre of mass";
+  EXPECT_NE(lift.problem.find("table"), std::string::npos) << lift.problem;
+}
+
+// Session 9: MuJoCo's soft contacts let a grip creep under a load far inside the friction cone.
+// A 3 x 3 x 30 cm bar lying on the table, pinched from above 2 cm from its centre of mass: the
+// gravity torque (0.3 kg x g x 2 cm = 0.06 N m) is a third of the pads' torsional friction
+// alone (2 x 0.005 m x 20 N), so Coulomb friction holds it still. At sessions 5-8's impratio 5 it
+// turned 4.8 deg in the pads.
+TEST(Lift, AGripWellInsideItsFrictionConeDoesNotCreep) {
+  const LiftResult lift = pinch_lying_bar(0.30, 0.02);
+  EXPECT_TRUE(lift.held) << lift.problem;
+  EXPECT_LT(lift.turned_deg, 0.5);
+  EXPECT_LT(lift.offset_change_m, 0.001);
 }
 
 // The same pinch lowered 8 cm: the pads' centres would be 1 cm under the table. The table stops
@@ -96,7 +179,12 @@ TEST(Lift, ReportsAPoseThatStartsInsideTheObject) {
   pose.orientation = from_above();
   pose.wrist_position_m = Vec3(0, 0, 0.07 + jaw.pad_centre_m);
   pose.half_opening_m = 0.015;  // the pads' faces 1 cm inside the 5 cm box
-  EXPECT_GT(lift_parallel_jaw(box(Vec3(0.05, 0.05, 0.1)), jaw, pose).start_penetration_m, 0.005);
+  const LiftResult inside = lift_parallel_jaw(box(Vec3(0.05, 0.05, 0.1)), jaw, pose);
+  EXPECT_GT(inside.start_penetration_m, 0.005);
+  // Session 9: no verdict from a start inside the object (it was "held": MuJoCo pushed the pads
+  // out and they squeezed the box).
+  EXPECT_FALSE(inside.held);
+  EXPECT_NE(inside.problem.find("inside the object"), std::string::npos) << inside.problem;
   pose.half_opening_m = 0.03;
   EXPECT_LT(lift_parallel_jaw(box(Vec3(0.05, 0.05, 0.1)), jaw, pose).start_penetration_m, 1e-3);
 }
