@@ -238,7 +238,16 @@ json plan_header(const PlanHandArgs& a, const Input& in, bool success) {
 // What the BarrettHand's plan refused on the way, by stage (issue 16).
 json rejections_json(const robot::PlanRejections& r) {
   return {{"starts_below_table", r.starts_below_table}, {"triplets_below_table", r.triplets_below_table},
-          {"palm_inside", r.palm_inside}, {"closed_below_table", r.closed_below_table}};
+          {"configurations_checked", r.configurations}, {"palm_inside", r.palm_inside},
+          {"closed_below_table", r.closed_below_table}, {"fingers_not_touching", r.fingers_not_touching},
+          {"not_force_closure", r.not_force_closure}};
+}
+
+// Issue 16: how far the plan got through the checks on the scan (robot::plan_checks).
+json checks_json(const robot::PlanChecks& c) {
+  return {{"triplet", c.triplet}, {"configured_above_table", c.configured}, {"palm_clear", c.palm_clear},
+          {"closed_above_table", c.closed_above_table}, {"three_fingers_touching", c.three_fingers_touching},
+          {"closed_force_closure", c.closed_force_closure}, {"passed", c.passed}, {"of", 6}};
 }
 
 json plan_json(const PlanHandArgs& a, const Input& in, const robot::HandPlan& p,
@@ -570,12 +579,14 @@ void run_plan_hand(const PlanHandArgs& a) {
     d["hand_file"] = hand.file;
     d["hand_kind"] = "three_finger";
     d["why_not"] = robot::failure_reason(plan, o.hand.penetration_tolerance_m);
+    const robot::PlanChecks checks = robot::plan_checks(plan, o.hand.penetration_tolerance_m);
+    d["checks"] = checks_json(checks);
+    d["configuration"] = plan.configuration;  // of the triplet's Eq. 7 solutions, 0: Eq. 7's best
     // The physics check is the judge: it runs on every closed hand that is placeable (a
     // triplet, the palm clear, above the table), also when the closed grasp is not in force
     // closure on the cloud: on a partial scan the fingers closing behind the object touch
     // nothing the camera saw, while the mesh in the simulator is there.
-    const bool placeable = plan.search.found() && plan.hand.starts > 0 && plan.closed.palm_clear &&
-                           plan.below_table_m <= o.hand.penetration_tolerance_m;
+    const bool placeable = checks.closed_above_table;
     d["physics"] = physics_stage(a, in, placeable, d["why_not"].get<std::string>(), [&] {
       return simulation::lift_barrett(in.mesh, o.hand.hand, plan.closed.pose, lift_options(a));
     });

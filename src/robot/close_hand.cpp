@@ -80,14 +80,25 @@ struct TableStop {
   void saw(const Depths& d) { was_above = was_above || (d.table_proximal <= 0 && d.table_distal <= 0); }
 };
 
-// Cloud points within reach of finger k (anything the moving links can sweep).
+// Cloud points within reach of finger k (anything the moving links can sweep). The finger's
+// chain points all lie in one plane (through its base, spanned by its radial direction and the
+// approach: finger_chain_hand_frame), and its joints turn about that plane's normal, so the links
+// (capsules of link_radius_m) and the pad (a box pad_half_width_m either side of the plane) never
+// leave the slab of that half-thickness about it: points outside it cannot touch, and are left
+// out (issue 16: closing is then cheap enough to try every configuration of a triplet).
 std::vector<Vec3> reachable(const BarrettHandModel& hand, const HandPose& pose, int k,
                             std::span<const Vec3> cloud) {
   const HandGeometry g = forward_kinematics(hand, pose);
+  const FingerChain& f = g.fingers[k];
   const double reach = hand.a2_m + hand.a3_m + hand.d3_m + hand.link_radius_m + 0.005;
+  Vec3 normal = (f.knuckle_m - f.base_m).cross(g.approach);
+  const bool slab = normal.norm() > 1e-9;  // a1 > 0: the knuckle link gives the plane
+  if (slab) normal.normalize();
+  constexpr double kMarginM = 0.001;  // beyond the 0.5 mm touching band, for rounding
+  const double half = std::max(hand.link_radius_m, hand.pad_half_width_m) + kMarginM;
   std::vector<Vec3> out;
   for (const Vec3& p : cloud)
-    if ((p - g.fingers[k].knuckle_m).norm() < reach) out.push_back(p);
+    if ((p - f.knuckle_m).norm() < reach && (!slab || std::abs((p - f.base_m).dot(normal)) <= half)) out.push_back(p);
   return out;
 }
 

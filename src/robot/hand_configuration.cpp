@@ -405,8 +405,8 @@ HandConfiguration evaluate_configuration(const HandPose& pose, const Triplet& co
   return r;
 }
 
-HandConfiguration configure_hand(const Triplet& contacts, std::span<const Vec3> cloud_m,
-                                 const HandConfigurationOptions& options) {
+HandConfigurations configure_hand_starts(const Triplet& contacts, std::span<const Vec3> cloud_m,
+                                         const HandConfigurationOptions& options) {
   const CloudEllipsoid ellipsoid = cloud_ellipsoid(cloud_m);
   const std::vector<Vec3> collision_points = collision_set(cloud_m, contacts, options);
   const BarrettHandModel& hand = options.hand;
@@ -433,8 +433,7 @@ HandConfiguration configure_hand(const Triplet& contacts, std::span<const Vec3> 
   upper << g.array() + 2 * reach_m, Vec3::Constant(std::numbers::pi).array(), hand.spread_max_rad,
       hand.proximal_max_rad, hand.proximal_max_rad, hand.proximal_max_rad;
 
-  HandConfiguration best;
-  bool have = false;
+  std::vector<HandConfiguration> solved;
   int starts = 0, below_table = 0;
   long evaluations = 0;
   for (double side : sides) {
@@ -474,18 +473,27 @@ HandConfiguration configure_hand(const Triplet& contacts, std::span<const Vec3> 
       x = solve(pb, x, lower, upper);
       ++starts;
       evaluations += pb.evaluations;
-      HandConfiguration c = evaluate_configuration(pose_from_parameters(x, base), contacts, assign,
-                                                   cloud_m, ellipsoid, options);
-      if (!have || better(c, best)) {
-        best = c;
-        have = true;
-      }
+      solved.push_back(evaluate_configuration(pose_from_parameters(x, base), contacts, assign, cloud_m,
+                                              ellipsoid, options));
     }
   }
-  best.starts = starts;
-  best.starts_below_table = below_table;
-  best.evaluations = evaluations;
-  return best;
+  // Best first; equal ones keep the order of their starts.
+  std::stable_sort(solved.begin(), solved.end(), better);
+  for (HandConfiguration& c : solved) {
+    c.starts = starts;
+    c.starts_below_table = below_table;
+    c.evaluations = evaluations;
+  }
+  return {std::move(solved), starts, below_table, evaluations};
+}
+
+HandConfiguration configure_hand(const Triplet& contacts, std::span<const Vec3> cloud_m,
+                                 const HandConfigurationOptions& options) {
+  const HandConfigurations all = configure_hand_starts(contacts, cloud_m, options);
+  if (!all.solved.empty()) return all.solved.front();
+  HandConfiguration none;  // every start refused by the table: nothing solved
+  none.starts_below_table = all.starts_below_table;
+  return none;
 }
 
 HandConfiguration configure_fingers(const Vec3& wrist_position_m,

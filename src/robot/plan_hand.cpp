@@ -50,6 +50,19 @@ PlanHandOptions resolved(const PlanHandOptions& options) {
   return o;
 }
 
+PlanChecks plan_checks(const HandPlan& plan, double penetration_tolerance_m) {
+  PlanChecks c;
+  c.triplet = plan.search.found();
+  c.configured = c.triplet && plan.hand.starts > 0;
+  c.palm_clear = c.configured && plan.closed.palm_clear;
+  c.closed_above_table = c.palm_clear && plan.below_table_m <= penetration_tolerance_m;
+  c.three_fingers_touching = c.closed_above_table && plan.closed.fingers_touching == 3;
+  c.closed_force_closure = c.three_fingers_touching && plan.closed_quality.force_closure;
+  c.passed = c.triplet + c.configured + c.palm_clear + c.closed_above_table + c.three_fingers_touching +
+             c.closed_force_closure;
+  return c;
+}
+
 std::string failure_reason(const HandPlan& plan, double penetration_tolerance_m) {
   if (!plan.search.found())
     return "no force-closure triplet with the hand's fingertip area among the graspable points";
@@ -63,12 +76,50 @@ std::string failure_reason(const HandPlan& plan, double penetration_tolerance_m)
   return "";
 }
 
+bool better_plan(const HandPlan& a, const HandPlan& b, double penetration_tolerance_m) {
+  const int pa = plan_checks(a, penetration_tolerance_m).passed, pb = plan_checks(b, penetration_tolerance_m).passed;
+  if (pa != pb) return pa > pb;
+  if (a.closed.fingers_touching != b.closed.fingers_touching) return a.closed.fingers_touching > b.closed.fingers_touching;
+  if (a.closed_quality.epsilon != b.closed_quality.epsilon) return a.closed_quality.epsilon > b.closed_quality.epsilon;
+  return a.hand.objective_m < b.hand.objective_m;
+}
+
+namespace {
+
+// The closed hand of one configuration, its epsilon and the table (plan.hand set).
+void close_and_score(HandPlan& plan, std::span<const Vec3> cloud_m, const PlanHandOptions& o,
+                     const CloudEllipsoid& ellipsoid, double max_radius_m) {
+  plan.closed = close_fingers(o.hand.hand, plan.hand.pose, cloud_m, o.close);
+  if (!plan.closed.contacts.empty()) {
+    plan.closed_quality = wrench_hull_quality(
+        quality_contacts(plan.closed.contacts), o.friction,
+        {.cone_edges = o.cone_edges, .centroid_m = ellipsoid.mean_m, .torque_length_m = std::max(max_radius_m, 1e-9)});
+  }
+  plan.below_table_m = hand_below_table_m(o.hand.hand, plan.closed.pose, o.table);
+  plan.closed_success = plan.closed.palm_clear && plan.closed.fingers_touching == 3 &&
+                        plan.closed_quality.force_closure && plan.below_table_m <= o.hand.penetration_tolerance_m;
+  plan.success = plan.search.found() && plan.closed_success;
+}
+
+// Where a configured candidate of a found triplet was refused (the first failed check).
+void count_refusal(const HandPlan& plan, double tolerance_m, PlanRejections& r) {
+  ++r.configurations;
+  const PlanChecks c = plan_checks(plan, tolerance_m);
+  if (!c.palm_clear) ++r.palm_inside;
+  else if (!c.closed_above_table) ++r.closed_below_table;
+  else if (!c.three_fingers_touching) ++r.fingers_not_touching;
+  else if (!c.closed_force_closure) ++r.not_force_closure;
+}
+
+}  // namespace
+
 HandPlan plan_hand(std::span<const Contact> graspable, std::span<const Vec3> cloud_m,
                    const PlanHandOptions& options) {
   if (graspable.size() < 3)
     throw InputError("graspable points", "need at least 3, got " + std::to_string(graspable.size()));
   if (cloud_m.empty()) throw InputError("point cloud", "no points");
   const PlanHandOptions o = resolved(options);
+  const double tolerance_m = o.hand.penetration_tolerance_m;
   const CloudEllipsoid ellipsoid = cloud_ellipsoid(cloud_m);
   double max_radius_m = 0;
   for (const Vec3& p : cloud_m) max_radius_m = std::max(max_radius_m, (p - ellipsoid.mean_m).norm());
@@ -76,59 +127,44 @@ HandPlan plan_hand(std::span<const Contact> graspable, std::span<const Vec3> clo
   HandPlan best;
   bool have = false;
   PlanRejections rejected;
-  for (int a = 0; a < std::max(1, o.attempts); ++a) {
+  int attempts = 0;
+  auto consider = [&](HandPlan& plan) {
+    if (!have || better_plan(plan, best, tolerance_m)) best = std::move(plan), have = true;
+  };
+  for (int a = 0; a < std::max(1, o.attempts) && !(have && best.success); ++a) {
+    attempts = a + 1;
     TripletSearchOptions s = o.search;
     s.seed = o.search.seed + static_cast<std::uint64_t>(a);
-    HandPlan plan;
-    plan.search = dpso_triplet_search(graspable, s);
-    plan.triplet = plan.search.best;
-    for (int k = 0; k < 3; ++k) plan.contacts[k] = graspable[plan.triplet[k]];
-    plan.quality = wrench_hull_quality(
-        plan.contacts, o.friction,
-        {.cone_edges = o.cone_edges, .centroid_m = ellipsoid.mean_m,
-         .torque_length_m = std::max(max_radius_m, 1e-9)});
-    plan.hand = configure_hand(plan.contacts, cloud_m, o.hand);
-    plan.attempts = a + 1;
-    rejected.starts_below_table += plan.hand.starts_below_table;
-    if (plan.search.found() && plan.hand.starts == 0) {
+    HandPlan base;
+    base.search = dpso_triplet_search(graspable, s);
+    base.triplet = base.search.best;
+    for (int k = 0; k < 3; ++k) base.contacts[k] = graspable[base.triplet[k]];
+    base.quality = wrench_hull_quality(
+        base.contacts, o.friction,
+        {.cone_edges = o.cone_edges, .centroid_m = ellipsoid.mean_m, .torque_length_m = std::max(max_radius_m, 1e-9)});
+    const HandConfigurations configs = configure_hand_starts(base.contacts, cloud_m, o.hand);
+    rejected.starts_below_table += configs.starts_below_table;
+    if (configs.solved.empty()) {
       // Every start came from under the table: nothing to close; the next attempt goes on.
-      ++rejected.triplets_below_table;
-      if (!have) best = plan, have = true;
-      best.attempts = a + 1;
+      if (base.search.found()) ++rejected.triplets_below_table;
+      base.hand.starts_below_table = configs.starts_below_table;
+      consider(base);
       continue;
     }
-    plan.closed = close_fingers(o.hand.hand, plan.hand.pose, cloud_m, o.close);
-    if (!plan.closed.contacts.empty()) {
-      plan.closed_quality = wrench_hull_quality(
-          quality_contacts(plan.closed.contacts), o.friction,
-          {.cone_edges = o.cone_edges, .centroid_m = ellipsoid.mean_m,
-           .torque_length_m = std::max(max_radius_m, 1e-9)});
+    // Issue 16: the triplet's configurations in Eq. 7's order (successful, then by objective),
+    // each closed and checked, until one passes every check; a triplet that is not in force
+    // closure is configured and closed once, for the report.
+    const std::size_t tries = base.search.found() && o.every_configuration ? configs.solved.size() : 1;
+    for (std::size_t k = 0; k < tries && !(have && best.success); ++k) {
+      HandPlan plan = base;
+      plan.hand = configs.solved[k];
+      plan.configuration = static_cast<int>(k);
+      close_and_score(plan, cloud_m, o, ellipsoid, max_radius_m);
+      if (plan.search.found()) count_refusal(plan, tolerance_m, rejected);
+      consider(plan);
     }
-    plan.below_table_m = hand_below_table_m(o.hand.hand, plan.closed.pose, o.table);
-    plan.closed_success = plan.closed.palm_clear && plan.closed.fingers_touching == 3 &&
-                          plan.closed_quality.force_closure &&
-                          plan.below_table_m <= o.hand.penetration_tolerance_m;
-    plan.success = plan.search.found() && plan.closed_success;
-    if (plan.search.found() && !plan.closed.palm_clear) ++rejected.palm_inside;
-    else if (plan.search.found() && plan.below_table_m > o.hand.penetration_tolerance_m) ++rejected.closed_below_table;
-    const bool configured_first = best.hand.starts == 0 && plan.hand.starts > 0;  // over a refused triplet
-    const bool better = !have || (plan.success && !best.success) || (plan.success == best.success && configured_first) ||
-                        (plan.success == best.success &&
-                         plan.search.found() > best.search.found()) ||
-                        (plan.success == best.success && plan.search.found() == best.search.found() &&
-                         plan.closed_quality.epsilon > best.closed_quality.epsilon) ||
-                        (plan.success == best.success && plan.search.found() == best.search.found() &&
-                         plan.closed_quality.epsilon == best.closed_quality.epsilon &&
-                         plan.hand.objective_m < best.hand.objective_m);
-    if (better) {
-      const int attempts = plan.attempts;
-      best = plan;
-      best.attempts = attempts;
-      have = true;
-    }
-    best.attempts = a + 1;
-    if (best.success) break;
   }
+  best.attempts = attempts;
   best.rejected = rejected;
   return best;
 }

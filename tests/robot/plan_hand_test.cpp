@@ -276,7 +276,14 @@ TEST(PlanHand, GripperHoldsAThinFlatPartOnThePadsTips) {
 TEST(PlanHand, HandThatCannotCloseOnAnythingSaysWhy) {
   for (const double side : {0.4, 0.003}) {
     geometry::Random rng(2);
-    const auto s = geometry::sample_surface(geometry::make_box(Vec3(side, side, side)), 1500, {}, rng);
+    // Session 9: 20,000 samples (until then 1,500). Since every Eq. 7 solution of a triplet is
+    // closed and checked, the 1,500 samples of the 40 cm cube (about 2.5 cm apart, against the 9
+    // mm links) let one configuration close with a finger between the points: measured, 3 fingers
+    // "touching" and the contacts in force closure on the cloud. The collision tests of a point
+    // cloud need points closer than the links are thick (docs/barrett-hand.md, session 9). The
+    // 3 mm cube keeps its 1,500.
+    const std::size_t samples = side > 0.01 ? 20000 : 1500;
+    const auto s = geometry::sample_surface(geometry::make_box(Vec3(side, side, side)), samples, {}, rng);
     std::vector<Contact> graspable;
     for (std::size_t i = 0; i < s.size(); ++i) graspable.push_back({s.points[i], s.normals[i]});
     const PlanHandOptions o = resolved(PlanHandOptions{});
@@ -298,6 +305,87 @@ TEST(PlanHand, HandThatCannotCloseOnAnythingSaysWhy) {
     EXPECT_FALSE(failure_reason(jaw).empty()) << side;
     EXPECT_EQ(failure_reason(jaw).find('\n'), std::string::npos);
   }
+}
+
+// Session 9: plan_hand keeps the candidate that passed more of the checks on the scan. Until then
+// the closed contacts' epsilon came first: a hand whose palm was inside the object, closed on
+// nothing (epsilon 0), beat every placed hand whose contacts were not in force closure
+// (epsilon < 0). Traced on the study: hammer_008 view 1, screwdriver_012 view 1 and ladder_016
+// view 0 ended "palm inside" with a placed, three-finger configuration among their attempts.
+TEST(PlanHand, ACandidateThatPassesMoreChecksIsKeptWhateverItsEpsilon) {
+  HandPlan inside;  // a triplet, configured, the palm inside: closed on nothing
+  inside.search.cost = {};  // closure = area = 0: found
+  inside.hand.starts = 12;
+  inside.closed.palm_clear = false;
+  inside.closed_quality.epsilon = 0;
+  HandPlan placed = inside;  // palm clear, above the table, three fingers, not in force closure
+  placed.closed.palm_clear = true;
+  placed.below_table_m = -0.05;
+  placed.closed.fingers_touching = 3;
+  placed.closed_quality.epsilon = -0.04;
+  ASSERT_EQ(plan_checks(inside, 0.002).passed, 2);
+  ASSERT_EQ(plan_checks(placed, 0.002).passed, 5);
+  EXPECT_TRUE(better_plan(placed, inside, 0.002));
+  EXPECT_FALSE(better_plan(inside, placed, 0.002));
+  // Each check holds only if the ones before it hold: a palm-clear plan with no triplet passes 0.
+  HandPlan no_triplet = placed;
+  no_triplet.search.cost.closure = 1e6;
+  EXPECT_EQ(plan_checks(no_triplet, 0.002).passed, 0);
+  EXPECT_FALSE(plan_checks(no_triplet, 0.002).palm_clear);
+  // At the same check, more fingers touching, then the larger epsilon, then the smaller objective.
+  HandPlan two = placed;
+  two.closed.fingers_touching = 2;
+  HandPlan one = two;
+  one.closed.fingers_touching = 1;
+  one.closed_quality.epsilon = 0.1;
+  EXPECT_TRUE(better_plan(two, one, 0.002));
+  HandPlan near = two, far = two;
+  near.hand.objective_m = 0.01;
+  far.hand.objective_m = 0.02;
+  EXPECT_TRUE(better_plan(near, far, 0.002));
+  EXPECT_FALSE(better_plan(far, near, 0.002));
+}
+
+// Session 9: on a force-closure triplet, when Eq. 7's best configuration fails a check on the
+// scan, the next ones are closed and checked, in Eq. 7's order, before the next triplet. A 6 x 6 x
+// 12 cm box standing on a table, all of it graspable: on some seeds the configuration kept is not
+// Eq. 7's best (measured with the CLI's box: seed 1, configuration 1 of the first triplet).
+TEST(PlanHand, TriesTheTripletsNextConfigurationsWhenTheBestFailsACheck) {
+  const SupportPlane table{Vec3::UnitZ(), 0.0};
+  int later = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    geometry::Random rng(seed);
+    const auto s = geometry::sample_surface(geometry::make_box(Vec3(0.06, 0.06, 0.12), Vec3(0, 0, 0.06)), 1500, {}, rng);
+    std::vector<Contact> graspable;
+    for (std::size_t i = 0; i < s.size(); ++i) graspable.push_back({s.points[i], s.normals[i]});
+    PlanHandOptions o;
+    o.table = table;
+    o.search.seed = seed;
+    o = resolved(o);
+    const HandPlan plan = plan_hand(graspable, s.points, o);
+    const PlanRejections& r = plan.rejected;
+    EXPECT_EQ(r.configurations,
+              r.palm_inside + r.closed_below_table + r.fingers_not_touching + r.not_force_closure + (plan.success ? 1 : 0))
+        << seed;
+    PlanHandOptions first_only = o;
+    first_only.every_configuration = false;
+    const HandPlan old = plan_hand(graspable, s.points, first_only);
+    EXPECT_EQ(old.configuration, 0);
+    EXPECT_GE(plan_checks(plan, 0.002).passed, plan_checks(old, 0.002).passed) << seed;
+    if (plan.configuration == 0) continue;
+    ++later;
+    // Eq. 7's best configuration of the same triplet, closed: it failed a check the kept one passed.
+    HandPlan best = plan;
+    best.hand = configure_hand_starts(plan.contacts, s.points, o.hand).solved.front();
+    best.closed = close_fingers(o.hand.hand, best.hand.pose, s.points, o.close);
+    best.closed_quality = best.closed.contacts.empty() ? HullQuality{} : wrench_hull_quality(best.closed.contacts, o.friction);
+    best.below_table_m = hand_below_table_m(o.hand.hand, best.closed.pose, table);
+    EXPECT_LT(plan_checks(best, 0.002).passed, 6) << seed;
+    EXPECT_TRUE(better_plan(plan, best, 0.002)) << seed;
+    if (best.hand.success == plan.hand.success)
+      EXPECT_LE(best.hand.objective_m, plan.hand.objective_m) << seed;  // Eq. 7's order
+  }
+  EXPECT_GT(later, 0);
 }
 
 TEST(PlanHand, TooFewPointsIsAnInputError) {
@@ -533,7 +621,11 @@ TEST_F(PlanHandCli, HandThatCannotCloseOnAnythingSaysSo) {
   const std::string cube = dir.path("big-cube.stl");
   io::write_stl_binary(geometry::make_box(Vec3(0.4, 0.4, 0.4)), cube);
   const std::string json = dir.path("big.json");
-  auto r = run({"plan-hand", cube, "--json", json});
+  // 20,000 surface samples, not the default 1,500 (about 2.5 cm apart on this cube): with every
+  // Eq. 7 solution tried (session 9) a finger passed between the sparse points, "touching" with
+  // 3 fingers, and MuJoCo started the closed hand 5.8 cm inside the cube (PlanHand.
+  // HandThatCannotCloseOnAnythingSaysWhy says more).
+  auto r = run({"plan-hand", cube, "--samples", "20000", "--json", json});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto d = nlohmann::json::parse(slurp(json));
   EXPECT_FALSE(d["success"].get<bool>());

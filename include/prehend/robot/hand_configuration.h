@@ -105,10 +105,25 @@ HandConfiguration evaluate_configuration(const HandPose& pose, const Triplet& co
                                          const HandConfigurationOptions& options);
 
 /// Eq. 7 from several starts (finger assignments x palm sides); the best successful result,
-/// else the one with the smallest objective.
+/// else the one with the smallest objective. Every start refused by the table: starts = 0.
 [[nodiscard]] HandConfiguration configure_hand(const Triplet& contacts,
                                                std::span<const geometry::Vec3> cloud_m,
                                                const HandConfigurationOptions& options = {});
+
+/// Every start's solution of Eq. 7 (issue 16: the planner tries the next one when the best fails
+/// a check on the scan), and what the starts cost.
+struct HandConfigurations {
+  std::vector<HandConfiguration> solved;  // one per start solved, successful ones first, then by
+                                          // objective (ties in the order of the starts); each
+                                          // carries the totals below
+  int starts = 0;                         // starts solved
+  int starts_below_table = 0;             // starts refused before solving
+  long evaluations = 0;                   // objective evaluations over all starts
+};
+/// configure_hand's starts, all kept: solved.front() is configure_hand's result.
+[[nodiscard]] HandConfigurations configure_hand_starts(const Triplet& contacts,
+                                                       std::span<const geometry::Vec3> cloud_m,
+                                                       const HandConfigurationOptions& options = {});
 
 /// The joints only, with the wrist fixed at `wrist` (e.g. predicted by the ELM): the four
 /// joints that bring the fingertips closest to the contacts, scored like configure_hand.

@@ -22,18 +22,25 @@ struct PlanHandOptions {
   bool area_from_hand = true;      // Eq. 5's a_min, a_max from fingertip_area_range(hand)
   int cone_edges = 8;              // linearised cones of the epsilon quality
   int attempts = 4;                // DPSO runs (seeds seed, seed + 1, ...) until the grasp succeeds
+  bool every_configuration = true; // issue 16: on a force-closure triplet, every Eq. 7 start's
+                                   // solution is closed and checked in Eq. 7's order until one
+                                   // passes every check (else only the best start's, as before)
   CloseFingersOptions close;       // closing the fingers from Eq. 7's wrist and spread
   SupportPlane table;              // the closed hand may not reach below it by more than the
                                    // penetration tolerance (issue 16: the hand would go through
                                    // the table)
 };
 
-/// What plan_hand refused on the way, over all its attempts (issue 16), by stage.
+/// What plan_hand refused on the way, over all its attempts (issue 16), by stage. The last five
+/// count configurations of force-closure triplets, each at the first check it failed.
 struct PlanRejections {
   int starts_below_table = 0;    // Eq. 7 starts refused before solving: wrist under the table
   int triplets_below_table = 0;  // triplets every start of which was refused (not configured)
-  int palm_inside = 0;           // configured, closed, the palm inside the object
-  int closed_below_table = 0;    // configured, closed, the closed hand below the table
+  int configurations = 0;        // configurations closed and checked (every_configuration)
+  int palm_inside = 0;           // the open hand's palm or knuckles inside the cloud
+  int closed_below_table = 0;    // the closed hand below the table
+  int fingers_not_touching = 0;  // fewer than three fingers touch the cloud when closed
+  int not_force_closure = 0;     // the closed contacts not in force closure
 };
 
 struct HandPlan {
@@ -49,6 +56,7 @@ struct HandPlan {
                                   // force closure, the hand above the table
   double below_table_m = 0;       // how far the closed hand reaches below the table (< 0: above)
   int attempts = 0;               // DPSO runs used
+  int configuration = 0;          // which of the triplet's Eq. 7 solutions (0: Eq. 7's best)
   bool success = false;           // triplet found (FC and area) and closed_success
   PlanRejections rejected;        // over all attempts
 };
@@ -61,12 +69,34 @@ struct HandPlan {
 /// `penetration_tolerance_m` is the table's tolerance (HandConfigurationOptions).
 std::string failure_reason(const HandPlan& plan, double penetration_tolerance_m);
 
+/// The checks of a plan on the scan, in failure_reason's order: each holds only if the ones
+/// before it hold (issue 16: the planner says how far its plan got, and which check refused it).
+struct PlanChecks {
+  bool triplet = false;                 // a force-closure triplet with the hand's fingertip area
+  bool configured = false;              // Eq. 7 solved from a start above the table
+  bool palm_clear = false;              // the open hand's palm and knuckles clear of the cloud
+  bool closed_above_table = false;      // the closed hand above the table (within tolerance)
+  bool three_fingers_touching = false;  // all three fingers touch the cloud when closed
+  bool closed_force_closure = false;    // the closed contacts in force closure (= success)
+  int passed = 0;                       // how many of the six hold
+};
+PlanChecks plan_checks(const HandPlan& plan, double penetration_tolerance_m);
+
+/// Issue 16: the order in which plan_hand keeps candidates: more checks passed (plan_checks),
+/// then more fingers touching, then the larger epsilon on the closed contacts, then the smaller
+/// Eq. 7 objective. (Until session 9 the epsilon came before the checks, and a hand whose palm
+/// was inside the object, closed on nothing, epsilon 0, beat every placed hand whose contacts
+/// were not in force closure, epsilon < 0.)
+bool better_plan(const HandPlan& a, const HandPlan& b, double penetration_tolerance_m);
+
 /// The options with a_min / a_max of Eq. 5 from the hand and the friction copied into the search.
 PlanHandOptions resolved(const PlanHandOptions& options);
 
 /// Plans on `graspable` (points with outward normals, object frame) with the whole object's
-/// `cloud_m` for the ellipsoid and the collisions. Throws InputError for fewer than 3 graspable
-/// points or an empty cloud.
+/// `cloud_m` for the ellipsoid and the collisions. Up to `options.attempts` DPSO triplets; on each
+/// force-closure triplet every Eq. 7 solution (every_configuration) is closed and checked in Eq.
+/// 7's order; the first that passes every check ends the search, else the candidate kept is the
+/// best by better_plan. Throws InputError for fewer than 3 graspable points or an empty cloud.
 [[nodiscard]] HandPlan plan_hand(std::span<const Contact> graspable, std::span<const geometry::Vec3> cloud_m,
                                  const PlanHandOptions& options = {});
 
