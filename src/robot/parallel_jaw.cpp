@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -226,7 +227,8 @@ JawPlan plan_parallel_jaw(std::span<const Contact> graspable, std::span<const Ve
   plan.pair_found = !scored.empty();
   bool have = false;
   int tried = 0;
-  for (std::size_t k = 0; k < scored.size() && tried < options.candidates && !plan.success; ++k) {
+  const int limit = options.candidates > 0 ? options.candidates : std::numeric_limits<int>::max();
+  for (std::size_t k = 0; k < scored.size() && tried < limit && !plan.success; ++k) {
     const ContactPair c{graspable[scored[k].pair[0]], graspable[scored[k].pair[1]]};
     const Vec3 outward = 0.5 * (c[0].position_m + c[1].position_m) - centroid;
     // The table first (issue 16): a pair every approach of which puts a box under the table is

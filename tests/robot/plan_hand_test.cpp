@@ -273,6 +273,45 @@ TEST(PlanHand, GripperHoldsAThinFlatPartOnThePadsTips) {
 // fingers close on air, or no small triangle of contacts is in force closure) and a 3 mm cube
 // (smaller than the fingertips' area) give no grasp, and the plan says why in one line, the
 // first failed stage; nothing throws.
+// Session 9: the gripper tries every antipodal pair (above the table) for a pose clear of the
+// cloud before it says there is none; until then it stopped after 24 pairs (mug_006 view 1 of the
+// study: no clear pose after 24 of its 117 pairs; with all 117 still none). A 4 cm cube whose two
+// x faces are graspable, caged in a closed 12 cm box of points: every pose collides.
+TEST(PlanHand, GripperTriesEveryAntipodalPairBeforeSayingNoPoseIsClear) {
+  geometry::Random rng(4);
+  const auto cube = geometry::sample_surface(geometry::make_box(Vec3(0.04, 0.04, 0.04)), 2000, {}, rng);
+  const auto cage = geometry::sample_surface(geometry::make_box(Vec3(0.12, 0.12, 0.12)), 20000, {}, rng);
+  std::vector<Contact> graspable;
+  std::vector<Vec3> cloud = cage.points;
+  for (std::size_t i = 0; i < cube.size(); ++i) {
+    cloud.push_back(cube.points[i]);
+    if (std::abs(cube.normals[i].x()) > 0.99) graspable.push_back({cube.points[i], cube.normals[i]});
+  }
+  const ParallelJawModel jaw = load_hand("franka-hand").jaw;
+  JawPlanOptions o;
+  o.pair_samples = 200;  // the draws kept short: each antipodal draw is a candidate
+  const JawPlan plan = plan_parallel_jaw(graspable, cloud, jaw, o);
+  ASSERT_TRUE(plan.pair_found);
+  EXPECT_FALSE(plan.success);
+  EXPECT_EQ(failure_reason(plan).rfind("no gripper pose on the antipodal pairs is clear of the object", 0), 0u)
+      << failure_reason(plan);
+  // Every antipodal draw was tried: more than the old 24, and as many as the draws give.
+  long antipodal = 0;
+  geometry::Random draws(o.seed);
+  const auto n = static_cast<std::uint32_t>(graspable.size());
+  for (long k = 0; k < o.pair_samples; ++k) {
+    const auto i = static_cast<std::uint32_t>(draws.index(n));
+    auto j = static_cast<std::uint32_t>(draws.index(n - 1));
+    if (j >= i) ++j;
+    const ContactPair c{graspable[i], graspable[j]};
+    const double w = (c[1].position_m - c[0].position_m).norm();
+    antipodal += w <= 2 * (jaw.max_half_opening_m - o.clearance_m) && w >= 2 * jaw.pad_half_m.y() &&
+                 antipodal_angle_rad(c) < std::atan(o.friction.mu);
+  }
+  EXPECT_GT(plan.pairs_above_table, 24);
+  EXPECT_EQ(plan.pairs_above_table, antipodal);
+}
+
 TEST(PlanHand, HandThatCannotCloseOnAnythingSaysWhy) {
   for (const double side : {0.4, 0.003}) {
     geometry::Random rng(2);

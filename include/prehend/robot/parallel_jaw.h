@@ -65,8 +65,10 @@ struct JawPlanOptions {
   long pair_samples = 4000;     // random pairs drawn (our search: uniform random pairs)
   long max_pairs = 1000000;     // session 8: if no drawn pair is antipodal, every pair of the
                                 // graspable points when they make at most this many (0: never)
-  int candidates = 24;          // best antipodal pairs with an approach above the table tried
-                                // for a collision-free pose (pairs refused by the table do not count)
+  int candidates = 0;           // antipodal pairs with an approach above the table tried for a
+                                // collision-free pose, in order (pairs refused by the table do not
+                                // count); 0: every one (session 9; until then the first 24, and
+                                // mug_006 view 1 ended with no clear pose after 24 of its pairs)
   int approach_steps = 16;      // approach directions tried about the closing axis
   double clearance_m = 0.005;   // pads open this much wider than the pair on each side
   double penetration_tolerance_m = 0.002;  // success: no cloud point deeper in a box
