@@ -152,16 +152,23 @@ HandPlan plan_hand(std::span<const Contact> graspable, std::span<const Vec3> clo
       continue;
     }
     // Issue 16: the triplet's configurations in Eq. 7's order (successful, then by objective),
-    // each closed and checked, until one passes every check; a triplet that is not in force
-    // closure is configured and closed once, for the report.
+    // each closed and checked, until one can be placed: its palm clear of the cloud and the
+    // closed hand above the table. The checks after those (three fingers touching, force
+    // closure on the cloud) rank the candidates but do not send the search to the next
+    // configuration: on a one-view cloud they are not the physics' verdict (measured, session 9:
+    // going on to the first configuration in force closure on the cloud held 6 of 60 in the
+    // study, against 8). A triplet not in force closure is configured and closed once, for the
+    // report.
     const std::size_t tries = base.search.found() && o.every_configuration ? configs.solved.size() : 1;
-    for (std::size_t k = 0; k < tries && !(have && best.success); ++k) {
+    for (std::size_t k = 0; k < tries; ++k) {
       HandPlan plan = base;
       plan.hand = configs.solved[k];
       plan.configuration = static_cast<int>(k);
       close_and_score(plan, cloud_m, o, ellipsoid, max_radius_m);
       if (plan.search.found()) count_refusal(plan, tolerance_m, rejected);
+      const bool placed = plan_checks(plan, tolerance_m).closed_above_table;
       consider(plan);
+      if (placed) break;
     }
   }
   best.attempts = attempts;

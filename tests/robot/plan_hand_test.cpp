@@ -315,8 +315,8 @@ TEST(PlanHand, GripperTriesEveryAntipodalPairBeforeSayingNoPoseIsClear) {
 TEST(PlanHand, HandThatCannotCloseOnAnythingSaysWhy) {
   for (const double side : {0.4, 0.003}) {
     geometry::Random rng(2);
-    // Session 9: 20,000 samples (until then 1,500). Since every Eq. 7 solution of a triplet is
-    // closed and checked, the 1,500 samples of the 40 cm cube (about 2.5 cm apart, against the 9
+    // Session 9: 20,000 samples (until then 1,500). Since a triplet's Eq. 7 solutions are closed
+    // and checked until one can be placed, the 1,500 samples of the 40 cm cube (about 2.5 cm apart, against the 9
     // mm links) let one configuration close with a finger between the points: measured, 3 fingers
     // "touching" and the contacts in force closure on the cloud. The collision tests of a point
     // cloud need points closer than the links are thick (docs/barrett-hand.md, session 9). The
@@ -385,10 +385,10 @@ TEST(PlanHand, ACandidateThatPassesMoreChecksIsKeptWhateverItsEpsilon) {
   EXPECT_FALSE(better_plan(far, near, 0.002));
 }
 
-// Session 9: on a force-closure triplet, when Eq. 7's best configuration fails a check on the
-// scan, the next ones are closed and checked, in Eq. 7's order, before the next triplet. A 6 x 6 x
-// 12 cm box standing on a table, all of it graspable: on some seeds the configuration kept is not
-// Eq. 7's best (measured with the CLI's box: seed 1, configuration 1 of the first triplet).
+// Session 9: on a force-closure triplet, when Eq. 7's best configuration cannot be placed (its
+// palm inside the cloud, or the closed hand below the table), the next ones are closed and
+// checked, in Eq. 7's order, before the next triplet. A 6 x 6 x 12 cm box standing on a table,
+// all of it graspable: on some seeds the configuration kept is not Eq. 7's best.
 TEST(PlanHand, TriesTheTripletsNextConfigurationsWhenTheBestFailsACheck) {
   const SupportPlane table{Vec3::UnitZ(), 0.0};
   int later = 0;
@@ -413,13 +413,13 @@ TEST(PlanHand, TriesTheTripletsNextConfigurationsWhenTheBestFailsACheck) {
     EXPECT_GE(plan_checks(plan, 0.002).passed, plan_checks(old, 0.002).passed) << seed;
     if (plan.configuration == 0) continue;
     ++later;
-    // Eq. 7's best configuration of the same triplet, closed: it failed a check the kept one passed.
+    // Eq. 7's best configuration of the same triplet, closed: it could not be placed.
     HandPlan best = plan;
     best.hand = configure_hand_starts(plan.contacts, s.points, o.hand).solved.front();
     best.closed = close_fingers(o.hand.hand, best.hand.pose, s.points, o.close);
     best.closed_quality = best.closed.contacts.empty() ? HullQuality{} : wrench_hull_quality(best.closed.contacts, o.friction);
     best.below_table_m = hand_below_table_m(o.hand.hand, best.closed.pose, table);
-    EXPECT_LT(plan_checks(best, 0.002).passed, 6) << seed;
+    EXPECT_FALSE(plan_checks(best, 0.002).closed_above_table) << seed;
     EXPECT_TRUE(better_plan(plan, best, 0.002)) << seed;
     if (best.hand.success == plan.hand.success)
       EXPECT_LE(best.hand.objective_m, plan.hand.objective_m) << seed;  // Eq. 7's order
@@ -660,8 +660,8 @@ TEST_F(PlanHandCli, HandThatCannotCloseOnAnythingSaysSo) {
   const std::string cube = dir.path("big-cube.stl");
   io::write_stl_binary(geometry::make_box(Vec3(0.4, 0.4, 0.4)), cube);
   const std::string json = dir.path("big.json");
-  // 20,000 surface samples, not the default 1,500 (about 2.5 cm apart on this cube): with every
-  // Eq. 7 solution tried (session 9) a finger passed between the sparse points, "touching" with
+  // 20,000 surface samples, not the default 1,500 (about 2.5 cm apart on this cube): with Eq. 7's
+  // solutions tried until one can be placed (session 9) a finger passed between the sparse points, "touching" with
   // 3 fingers, and MuJoCo started the closed hand 5.8 cm inside the cube (PlanHand.
   // HandThatCannotCloseOnAnythingSaysWhy says more).
   auto r = run({"plan-hand", cube, "--samples", "20000", "--json", json});

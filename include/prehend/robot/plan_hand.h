@@ -22,9 +22,10 @@ struct PlanHandOptions {
   bool area_from_hand = true;      // Eq. 5's a_min, a_max from fingertip_area_range(hand)
   int cone_edges = 8;              // linearised cones of the epsilon quality
   int attempts = 4;                // DPSO runs (seeds seed, seed + 1, ...) until the grasp succeeds
-  bool every_configuration = true; // issue 16: on a force-closure triplet, every Eq. 7 start's
-                                   // solution is closed and checked in Eq. 7's order until one
-                                   // passes every check (else only the best start's, as before)
+  bool every_configuration = true; // issue 16: on a force-closure triplet, Eq. 7's solutions
+                                   // (one per start) are closed and checked in Eq. 7's order until
+                                   // one can be placed: palm clear, closed hand above the table
+                                   // (else only the best start's, as before session 9)
   CloseFingersOptions close;       // closing the fingers from Eq. 7's wrist and spread
   SupportPlane table;              // the closed hand may not reach below it by more than the
                                    // penetration tolerance (issue 16: the hand would go through
@@ -94,9 +95,9 @@ PlanHandOptions resolved(const PlanHandOptions& options);
 
 /// Plans on `graspable` (points with outward normals, object frame) with the whole object's
 /// `cloud_m` for the ellipsoid and the collisions. Up to `options.attempts` DPSO triplets; on each
-/// force-closure triplet every Eq. 7 solution (every_configuration) is closed and checked in Eq.
-/// 7's order; the first that passes every check ends the search, else the candidate kept is the
-/// best by better_plan. Throws InputError for fewer than 3 graspable points or an empty cloud.
+/// force-closure triplet Eq. 7's solutions (every_configuration) are closed and checked in Eq.
+/// 7's order until one can be placed (plan_checks' closed_above_table); a candidate that passes
+/// every check ends the search, else the one kept is the best by better_plan. Throws InputError for fewer than 3 graspable points or an empty cloud.
 [[nodiscard]] HandPlan plan_hand(std::span<const Contact> graspable, std::span<const geometry::Vec3> cloud_m,
                                  const PlanHandOptions& options = {});
 
