@@ -250,6 +250,16 @@ json checks_json(const robot::PlanChecks& c) {
           {"closed_force_closure", c.closed_force_closure}, {"passed", c.passed}, {"of", 6}};
 }
 
+// Why the plan is not a grasp, the checks it passed and which Eq. 7 solution it is; true when
+// it can be placed (palm clear, closed hand above the table).
+bool add_checks(json& d, const robot::HandPlan& plan, double tolerance_m) {
+  d["why_not"] = robot::failure_reason(plan, tolerance_m);
+  const robot::PlanChecks checks = robot::plan_checks(plan, tolerance_m);
+  d["checks"] = checks_json(checks);
+  d["configuration"] = plan.configuration;  // of the triplet's Eq. 7 solutions, 0: Eq. 7's best
+  return checks.closed_above_table;
+}
+
 json plan_json(const PlanHandArgs& a, const Input& in, const robot::HandPlan& p,
                const robot::PlanHandOptions& o, double seconds) {
   json out = plan_header(a, in, p.success);
@@ -578,15 +588,11 @@ void run_plan_hand(const PlanHandArgs& a) {
     d["hand_name"] = hand.name;
     d["hand_file"] = hand.file;
     d["hand_kind"] = "three_finger";
-    d["why_not"] = robot::failure_reason(plan, o.hand.penetration_tolerance_m);
-    const robot::PlanChecks checks = robot::plan_checks(plan, o.hand.penetration_tolerance_m);
-    d["checks"] = checks_json(checks);
-    d["configuration"] = plan.configuration;  // of the triplet's Eq. 7 solutions, 0: Eq. 7's best
     // The physics check is the judge: it runs on every closed hand that is placeable (a
     // triplet, the palm clear, above the table), also when the closed grasp is not in force
     // closure on the cloud: on a partial scan the fingers closing behind the object touch
     // nothing the camera saw, while the mesh in the simulator is there.
-    const bool placeable = checks.closed_above_table;
+    const bool placeable = add_checks(d, plan, o.hand.penetration_tolerance_m);
     d["physics"] = physics_stage(a, in, placeable, d["why_not"].get<std::string>(), [&] {
       return simulation::lift_barrett(in.mesh, o.hand.hand, plan.closed.pose, lift_options(a));
     });

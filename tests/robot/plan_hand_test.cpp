@@ -463,6 +463,12 @@ TEST_F(PlanHandCli, WritesAPlanAndRepeatsIt) {
   EXPECT_NE(r.out.find("success     yes"), std::string::npos) << r.out;
   const auto d = nlohmann::json::parse(slurp(out));
   EXPECT_TRUE(d["success"].get<bool>());
+  // Session 9: the checks on the scan, each after the one before; a success passes all six.
+  const auto& checks = d["checks"];
+  EXPECT_EQ(checks["passed"].get<int>(), 6) << checks.dump();
+  EXPECT_TRUE(checks["palm_clear"].get<bool>() && checks["closed_force_closure"].get<bool>());
+  EXPECT_EQ(d["hand"]["rejected"]["configurations_checked"].get<int>(), d["configuration"].get<int>() + 1)
+      << d["hand"]["rejected"].dump();  // one triplet, its solutions up to the one kept
   ASSERT_EQ(d["contacts"].size(), 3u);
   const auto& h = d["hand"];
   const auto& q = h["orientation_wxyz"];
