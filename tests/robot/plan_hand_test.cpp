@@ -338,7 +338,9 @@ TEST(PlanHand, HandThatCannotCloseOnAnythingSaysWhy) {
         "only " + std::to_string(plan.closed.fingers_touching) + " of 3 fingers touch the object when closed",
         "the closed fingers' contacts are not in force closure"};
     EXPECT_TRUE(reasons.count(why)) << side << ": " << why;
-    if (!plan.search.found()) EXPECT_EQ(why, no_triplet);
+    if (!plan.search.found()) {
+      EXPECT_EQ(why, no_triplet);
+    }
     const JawPlan jaw = plan_parallel_jaw(graspable, s.points, load_hand("franka-hand").jaw);
     EXPECT_FALSE(jaw.success) << side;
     EXPECT_FALSE(failure_reason(jaw).empty()) << side;
@@ -421,8 +423,9 @@ TEST(PlanHand, TriesTheTripletsNextConfigurationsWhenTheBestFailsACheck) {
     best.below_table_m = hand_below_table_m(o.hand.hand, best.closed.pose, table);
     EXPECT_FALSE(plan_checks(best, 0.002).closed_above_table) << seed;
     EXPECT_TRUE(better_plan(plan, best, 0.002)) << seed;
-    if (best.hand.success == plan.hand.success)
+    if (best.hand.success == plan.hand.success) {
       EXPECT_LE(best.hand.objective_m, plan.hand.objective_m) << seed;  // Eq. 7's order
+    }
   }
   EXPECT_GT(later, 0);
 }
