@@ -291,6 +291,17 @@ double sd(const std::vector<double>& v) {
   return std::sqrt(s / static_cast<double>(v.size() - 1));
 }
 
+// "Still grasp" for a predicted wrist: the joints re-solved there (configure_fingers, with the
+// test configuration's orientation and finger order), then the collection's own test, the
+// fingers closed until contact from there making a force-closure grasp (close_and_check). Until
+// session 9 it was configure_fingers' fingertips-within-4-mm test, which the collected
+// configurations themselves need not pass (3 of 20 true wrists passed it).
+bool still_grasps(const Vec3& wrist, const WristSample& t, int part) {
+  const std::vector<Vec3>& cloud = study_parts()[static_cast<std::size_t>(part)].cloud_m;
+  const HandConfiguration f = configure_fingers(wrist, t.orientation, t.contacts, {0, 1, 2}, cloud, options().hand);
+  return close_and_check(f.pose, cloud, options()).success;
+}
+
 // Seed 001's Table 2: train on 60, 120, 180 configurations, test on 20 others. Repeated over 5
 // splits of the collection (shuffle seeds 11-15; the ELM's hidden layer seeded with the split).
 void BM_StudyElmTable2(benchmark::State& state) {
@@ -329,9 +340,7 @@ void BM_StudyElmTable2(benchmark::State& state) {
               (t.contacts[0].position_m + t.contacts[1].position_m + t.contacts[2].position_m) / 3;
           const Vec3 p = centroid + t.orientation * o;
           error += (p - t.wrist_position_m).norm();
-          grasp += configure_fingers(p, t.orientation, t.contacts, {0, 1, 2},
-                                     study_parts()[c[i].part].cloud_m, options().hand)
-                       .success;
+          grasp += still_grasps(p, t, c[i].part);
         }
         errors.push_back(error / 20);
         grasps.push_back(grasp);
@@ -355,9 +364,7 @@ void BM_StudyElmTable2(benchmark::State& state) {
         for (int i = 0; i < 20; ++i) {
           const WristSample& t = c[i].sample;
           const Vec3 d = Vec3(dir_rng.normal(), dir_rng.normal(), dir_rng.normal()).normalized();
-          grasp += configure_fingers(t.wrist_position_m + r * d, t.orientation, t.contacts,
-                                     {0, 1, 2}, study_parts()[c[i].part].cloud_m, options().hand)
-                       .success;
+          grasp += still_grasps(t.wrist_position_m + r * d, t, c[i].part);
         }
         grasps.push_back(grasp);
       }
@@ -384,9 +391,7 @@ void BM_StudyElmTable2(benchmark::State& state) {
           const WristSample& t = c[i].sample;
           const Vec3 p = elm.predict(t.orientation, t.contacts);
           error += (p - t.wrist_position_m).norm();
-          grasp += configure_fingers(p, t.orientation, t.contacts, {0, 1, 2},
-                                     study_parts()[c[i].part].cloud_m, options().hand)
-                       .success;
+          grasp += still_grasps(p, t, c[i].part);
         }
         errors.push_back(error / 20);
         grasps.push_back(grasp);
@@ -426,10 +431,7 @@ void BM_StudyElmTable2(benchmark::State& state) {
             const CollectedConfiguration& t = c[i];
             const Vec3 p = elm.predict(t.sample.orientation, t.sample.contacts);
             error += (p - t.sample.wrist_position_m).norm();
-            const HandConfiguration f =
-                configure_fingers(p, t.sample.orientation, t.sample.contacts, {0, 1, 2},
-                                  study_parts()[t.part].cloud_m, options().hand);
-            grasp += f.success;
+            grasp += still_grasps(p, t.sample, t.part);
           }
           errors.push_back(error / 20);
           grasps.push_back(grasp);

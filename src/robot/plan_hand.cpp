@@ -86,18 +86,39 @@ bool better_plan(const HandPlan& a, const HandPlan& b, double penetration_tolera
 
 namespace {
 
+// The cloud's centre and its largest distance from it: the epsilon's torque reference.
+struct CloudReference {
+  Vec3 centre_m;
+  double radius_m;
+};
+CloudReference cloud_reference(std::span<const Vec3> cloud_m, const CloudEllipsoid& ellipsoid) {
+  double radius_m = 0;
+  for (const Vec3& q : cloud_m) radius_m = std::max(radius_m, (q - ellipsoid.mean_m).norm());
+  return {ellipsoid.mean_m, std::max(radius_m, 1e-9)};
+}
+
+ClosedGrasp close_and_check(const HandPose& pose, std::span<const Vec3> cloud_m, const PlanHandOptions& o,
+                            const CloudReference& ref) {
+  ClosedGrasp g;
+  g.closed = close_fingers(o.hand.hand, pose, cloud_m, o.close);
+  if (!g.closed.contacts.empty()) {
+    g.quality = wrench_hull_quality(quality_contacts(g.closed.contacts), o.friction,
+                                    {.cone_edges = o.cone_edges, .centroid_m = ref.centre_m, .torque_length_m = ref.radius_m});
+  }
+  g.below_table_m = hand_below_table_m(o.hand.hand, g.closed.pose, o.table);
+  g.success = g.closed.palm_clear && g.closed.fingers_touching == 3 && g.quality.force_closure &&
+              g.below_table_m <= o.hand.penetration_tolerance_m;
+  return g;
+}
+
 // The closed hand of one configuration, its epsilon and the table (plan.hand set).
 void close_and_score(HandPlan& plan, std::span<const Vec3> cloud_m, const PlanHandOptions& o,
-                     const CloudEllipsoid& ellipsoid, double max_radius_m) {
-  plan.closed = close_fingers(o.hand.hand, plan.hand.pose, cloud_m, o.close);
-  if (!plan.closed.contacts.empty()) {
-    plan.closed_quality = wrench_hull_quality(
-        quality_contacts(plan.closed.contacts), o.friction,
-        {.cone_edges = o.cone_edges, .centroid_m = ellipsoid.mean_m, .torque_length_m = std::max(max_radius_m, 1e-9)});
-  }
-  plan.below_table_m = hand_below_table_m(o.hand.hand, plan.closed.pose, o.table);
-  plan.closed_success = plan.closed.palm_clear && plan.closed.fingers_touching == 3 &&
-                        plan.closed_quality.force_closure && plan.below_table_m <= o.hand.penetration_tolerance_m;
+                     const CloudReference& ref) {
+  ClosedGrasp g = close_and_check(plan.hand.pose, cloud_m, o, ref);
+  plan.closed = std::move(g.closed);
+  plan.closed_quality = g.quality;
+  plan.below_table_m = g.below_table_m;
+  plan.closed_success = g.success;
   plan.success = plan.search.found() && plan.closed_success;
 }
 
@@ -113,6 +134,12 @@ void count_refusal(const HandPlan& plan, double tolerance_m, PlanRejections& r) 
 
 }  // namespace
 
+ClosedGrasp close_and_check(const HandPose& pose, std::span<const Vec3> cloud_m, const PlanHandOptions& options) {
+  if (cloud_m.empty()) throw InputError("point cloud", "no points");
+  const PlanHandOptions o = resolved(options);
+  return close_and_check(pose, cloud_m, o, cloud_reference(cloud_m, cloud_ellipsoid(cloud_m)));
+}
+
 HandPlan plan_hand(std::span<const Contact> graspable, std::span<const Vec3> cloud_m,
                    const PlanHandOptions& options) {
   if (graspable.size() < 3)
@@ -120,9 +147,7 @@ HandPlan plan_hand(std::span<const Contact> graspable, std::span<const Vec3> clo
   if (cloud_m.empty()) throw InputError("point cloud", "no points");
   const PlanHandOptions o = resolved(options);
   const double tolerance_m = o.hand.penetration_tolerance_m;
-  const CloudEllipsoid ellipsoid = cloud_ellipsoid(cloud_m);
-  double max_radius_m = 0;
-  for (const Vec3& p : cloud_m) max_radius_m = std::max(max_radius_m, (p - ellipsoid.mean_m).norm());
+  const CloudReference ref = cloud_reference(cloud_m, cloud_ellipsoid(cloud_m));
 
   HandPlan best;
   bool have = false;
@@ -139,9 +164,8 @@ HandPlan plan_hand(std::span<const Contact> graspable, std::span<const Vec3> clo
     base.search = dpso_triplet_search(graspable, s);
     base.triplet = base.search.best;
     for (int k = 0; k < 3; ++k) base.contacts[k] = graspable[base.triplet[k]];
-    base.quality = wrench_hull_quality(
-        base.contacts, o.friction,
-        {.cone_edges = o.cone_edges, .centroid_m = ellipsoid.mean_m, .torque_length_m = std::max(max_radius_m, 1e-9)});
+    base.quality = wrench_hull_quality(base.contacts, o.friction,
+                                       {.cone_edges = o.cone_edges, .centroid_m = ref.centre_m, .torque_length_m = ref.radius_m});
     const HandConfigurations configs = configure_hand_starts(base.contacts, cloud_m, o.hand);
     rejected.starts_below_table += configs.starts_below_table;
     if (configs.solved.empty()) {
@@ -164,7 +188,7 @@ HandPlan plan_hand(std::span<const Contact> graspable, std::span<const Vec3> clo
       HandPlan plan = base;
       plan.hand = configs.solved[k];
       plan.configuration = static_cast<int>(k);
-      close_and_score(plan, cloud_m, o, ellipsoid, max_radius_m);
+      close_and_score(plan, cloud_m, o, ref);
       if (plan.search.found()) count_refusal(plan, tolerance_m, rejected);
       const bool placed = plan_checks(plan, tolerance_m).closed_above_table;
       consider(plan);
@@ -186,9 +210,7 @@ ConfigurationCollection collect_configurations(std::span<const GraspablePart> pa
       const GraspablePart& part = parts[p];
       ConfigurationCollection& out = per[p];
       if (part.graspable.size() < 3 || part.cloud_m.empty()) continue;
-      const CloudEllipsoid ellipsoid = cloud_ellipsoid(part.cloud_m);
-      double max_radius_m = 0;
-      for (const Vec3& q : part.cloud_m) max_radius_m = std::max(max_radius_m, (q - ellipsoid.mean_m).norm());
+      const CloudReference ref = cloud_reference(part.cloud_m, cloud_ellipsoid(part.cloud_m));
       std::set<TripletIndex> seen;  // sorted triplets already collected on this part
       for (int i = 0; i < per_part; ++i) {
         ++out.seeds;
@@ -210,21 +232,16 @@ ConfigurationCollection collect_configurations(std::span<const GraspablePart> pa
           Triplet c;
           for (int k = 0; k < 3; ++k) c[k] = part.graspable[r.best[k]];
           const HandConfiguration h = configure_hand(c, part.cloud_m, o.hand);
-          ClosedHand closed = close_fingers(o.hand.hand, h.pose, part.cloud_m, o.close);
-          if (!closed.palm_clear || closed.fingers_touching < 3) continue;
-          const HullQuality quality = wrench_hull_quality(
-              quality_contacts(closed.contacts), o.friction,
-              {.cone_edges = o.cone_edges, .centroid_m = ellipsoid.mean_m,
-               .torque_length_m = std::max(max_radius_m, 1e-9)});
-          if (!quality.force_closure) continue;
+          ClosedGrasp closed = close_and_check(h.pose, part.cloud_m, o, ref);
+          if (!closed.success) continue;
           seen.insert(key);
           ++out.configured;
           CollectedConfiguration cc;
           cc.part = static_cast<int>(p);
           cc.triplet = r.best;
           cc.hand = h;
-          cc.closed = std::move(closed);
-          cc.closed_quality = quality;
+          cc.closed = std::move(closed.closed);
+          cc.closed_quality = closed.quality;
           cc.sample.orientation = h.pose.orientation;
           cc.sample.wrist_position_m = h.pose.wrist_position_m;
           for (int k = 0; k < 3; ++k) cc.sample.contacts[k] = c[h.contact_of_finger[k]];

@@ -107,6 +107,12 @@ TEST(PlanHand, CollectsSuccessfulConfigurations) {
     // Collected means the closed grasp holds in force closure with all three fingers touching.
     EXPECT_TRUE(one[i].closed_quality.force_closure);
     EXPECT_EQ(one[i].closed.fingers_touching, 3);
+    // ... by the one grasp test plan_hand uses (session 9: close_and_check, which the ELM study
+    // also applies to a predicted wrist); closed again from the collected pose, it gives the same.
+    const ClosedGrasp again = close_and_check(one[i].hand.pose, parts[one[i].part].cloud_m, o);
+    EXPECT_TRUE(again.success);
+    EXPECT_EQ(again.closed.fingers_touching, 3);
+    EXPECT_DOUBLE_EQ(again.quality.epsilon, one[i].closed_quality.epsilon);
     // Contacts are stored in finger order: finger k's contact is contact_of_finger[k] of the
     // triplet.
     const auto& graspable = parts[one[i].part].graspable;
@@ -501,6 +507,10 @@ TEST_F(PlanHandCli, WritesAPlanAndRepeatsIt) {
   EXPECT_TRUE(physics["ran"].get<bool>());
   EXPECT_TRUE(physics["held"].get<bool>()) << physics["problem"];
   EXPECT_GT(physics["object_rise_m"].get<double>(), 0.08);
+  // Session 9's verdict in the JSON: at rest in the hand over the hold, off the table.
+  EXPECT_LT(physics["hold_drift_m"].get<double>(), 0.02);
+  EXPECT_GE(physics["turned_deg"].get<double>(), 0);
+  EXPECT_EQ(physics["table_contacts_at_end"].get<int>(), 0);
   EXPECT_NE(r.out.find("physics     held"), std::string::npos) << r.out;
   EXPECT_TRUE(d["quality"]["force_closure"].get<bool>());
   EXPECT_GT(d["quality"]["epsilon"].get<double>(), 0);

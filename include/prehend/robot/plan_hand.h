@@ -62,6 +62,19 @@ struct HandPlan {
   PlanRejections rejected;        // over all attempts
 };
 
+/// The grasp test of one hand pose (plan_hand's closed_success; issue 16): the fingers closed
+/// until contact from the pose's wrist and spread, the palm clear of the cloud, all three
+/// fingers touching, the closed contacts in force closure (Ferrari-Canny epsilon on at most 48
+/// of them, spread) and the closed hand above the table within the penetration tolerance.
+struct ClosedGrasp {
+  ClosedHand closed;
+  HullQuality quality;       // on the closed contacts (default: none touched)
+  double below_table_m = 0;  // how far the closed hand reaches below the table (< 0: above)
+  bool success = false;
+};
+[[nodiscard]] ClosedGrasp close_and_check(const HandPose& pose, std::span<const geometry::Vec3> cloud_m,
+                                          const PlanHandOptions& options = {});
+
 /// Why a plan is not a grasp, as one line (empty for a success), the first failed stage of:
 /// no force-closure triplet with the hand's fingertip area on the graspable points (a hand that
 /// cannot close on anything ends here), every Eq. 7 start from under the table, the palm inside
