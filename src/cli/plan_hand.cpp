@@ -50,6 +50,7 @@ struct PlanHandArgs {
   bool physics = true;
   std::string recognizer;  // seed 001's pipeline: scan, categorise, segment, then plan
   std::string complete = "mirror";  // issue 16: the hidden back of the graspable part (or "none")
+  double shadow_depth_m = 0.04;  // issue 16: the occlusion shadow's depth (0: no shadow)
   std::vector<double> view;  // direction from the object to the depth camera; empty: default_view
   // (a.model.up, "+y" by default as in every command: the project's frame, the catalogue's)
   std::string json_out, html_out;
@@ -85,6 +86,7 @@ struct Input {
   geometry::TriangleMesh mesh;  // meshes only: the physics check's object
   robot::SupportPlane table;    // meshes only: the table under the object's lowest point (--up)
   geometry::Vec3 camera = geometry::Vec3::Zero();  // from the object towards the depth camera
+  geometry::Vec3 eye = geometry::Vec3::Zero();     // the depth camera's centre (a scan only)
   json stages = json::array();  // the recogniser pipeline's stages (scan, recognise)
 };
 
@@ -115,16 +117,26 @@ void complete_back(const PlanHandArgs& a, const geometry::Vec3& view_axis, Input
   }
   robot::MirrorCompletionOptions mo;
   mo.up = in.table.up;  // the mirror plane stands perpendicular to the table too
+  robot::ShadowOptions so;
+  so.depth_m = a.shadow_depth_m;
+  const robot::OcclusionShadow shadow =
+      a.shadow_depth_m > 0 ? robot::occlusion_shadow(in.cloud, in.eye, in.graspable, in.table, so) : robot::OcclusionShadow{};
   robot::MirrorCompletion c = robot::mirror_complete(in.graspable, in.cloud, view_axis, mo);
   in.graspable = std::move(c.graspable);
   in.cloud = std::move(c.cloud);
+  in.cloud.insert(in.cloud.end(), shadow.points.begin(), shadow.points.end());
   in.stages.push_back({{"stage", "complete"}, {"ok", true}, {"seconds", since(t)}, {"method", "mirror"},
                        {"heuristic", "the hidden back assumed to mirror the visible side about the plane "
                                      "perpendicular to the table and to the view's horizontal part, at the "
                                      "far silhouette"},
                        {"mirrored_points", c.mirrored}, {"plane_depth_m", c.plane_depth_m},
                        {"plane_normal", to_json(c.axis)},
-                       {"graspable_points", in.graspable.size()}});
+                       {"graspable_points", in.graspable.size()},
+                       {"shadow", {{"heuristic", "the space behind each seen point not on the graspable part, along "
+                                                 "its camera ray, taken as occupied for depth_m (never below the table); "
+                                                 "added to the cloud the hand must clear"},
+                                   {"depth_m", a.shadow_depth_m}, {"voxel_m", so.voxel_m},
+                                   {"casting_points", shadow.casting}, {"points", shadow.points.size()}}}});
 }
 
 // Seed 001's front end: the mesh seen by a virtual Kinect-like depth camera (partial, noisy),
@@ -152,6 +164,7 @@ Input load_recognized(const PlanHandArgs& a) {
     cloud = scan.cloud;
     view_axis = -dir.normalized();
     in.camera = dir.normalized();
+    in.eye = scan.eye_m;
     in.stages.push_back({{"stage", "scan"}, {"ok", true}, {"seconds", since(t)},
                          {"points", cloud.size()}, {"rays", scan.rays},
                          {"camera_eye", to_json(scan.eye_m)}, {"normals", "estimated from the points (16 neighbours)"}});
@@ -673,6 +686,10 @@ void add_plan_hand_command(CLI::App& app) {
                   "seed 001's whole pipeline: a mesh is seen by the virtual depth camera, the cloud "
                   "categorised and segmented with this model (prehend train-recognizer), the hand "
                   "planned on the graspable points");
+  cmd->add_option("--shadow-depth", a->shadow_depth_m,
+                  "with --complete mirror: how deep (m) the unseen space behind each seen point off the "
+                  "graspable part counts as occupied for the hand's collision checks (a heuristic; 0: off)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--complete", a->complete,
                   "with --recognizer on a mesh: 'mirror' completes the graspable part's hidden back as "
                   "the mirror image of its visible side (a heuristic, docs/barrett-hand.md), 'none' plans on "

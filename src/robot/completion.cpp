@@ -4,9 +4,11 @@
 #include "prehend/error.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <unordered_set>
 
 namespace prehend::robot {
 
@@ -81,6 +83,67 @@ MirrorCompletion mirror_complete(std::span<const Contact> graspable, std::span<c
       out.graspable.push_back({c.position_m + 2 * gap * axis, n});
       out.cloud.push_back(out.graspable.back().position_m);
       ++out.mirrored;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// The voxel of edge `edge` holding p, as one key (21 bits per axis: +-10 km at 5 mm).
+std::uint64_t voxel_key(const Vec3& p, double edge) {
+  std::uint64_t key = 0;
+  for (int a = 0; a < 3; ++a) {
+    const auto i = static_cast<std::int64_t>(std::floor(p[a] / edge)) + (std::int64_t{1} << 20);
+    key = (key << 21) | (static_cast<std::uint64_t>(i) & ((std::uint64_t{1} << 21) - 1));
+  }
+  return key;
+}
+
+// Whether p lies within `r` of any of the points (a grid of cells of edge r over them).
+class NearSet {
+ public:
+  NearSet(std::span<const Contact> points, double r) : r_(r) {
+    for (const Contact& c : points) cells_.insert(voxel_key(c.position_m, r_));
+    points_ = points;
+  }
+  [[nodiscard]] bool near(const Vec3& p) const {
+    if (points_.empty() || r_ <= 0) return false;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz)
+          if (cells_.count(voxel_key(p + r_ * Vec3(dx, dy, dz), r_))) return scan(p);
+    return false;
+  }
+
+ private:
+  [[nodiscard]] bool scan(const Vec3& p) const {
+    for (const Contact& c : points_)
+      if ((c.position_m - p).squaredNorm() < r_ * r_) return true;
+    return false;
+  }
+  double r_;
+  std::unordered_set<std::uint64_t> cells_;
+  std::span<const Contact> points_;
+};
+
+}  // namespace
+
+OcclusionShadow occlusion_shadow(std::span<const Vec3> visible, const Vec3& eye_m, std::span<const Contact> graspable,
+                                 const SupportPlane& table, const ShadowOptions& o) {
+  PREHEND_CHECK(o.voxel_m > 0 && o.depth_m >= 0, "the shadow's voxel > 0 and depth >= 0");
+  OcclusionShadow out;
+  const NearSet grasp(graspable, o.graspable_near_m);
+  std::unordered_set<std::uint64_t> taken;
+  for (const Vec3& p : visible) {
+    const Vec3 ray = p - eye_m;
+    if (ray.norm() < 1e-9 || grasp.near(p)) continue;
+    const Vec3 dir = ray.normalized();
+    ++out.casting;
+    for (double t = o.voxel_m; t <= o.depth_m + 1e-12; t += o.voxel_m) {
+      const Vec3 q = p + t * dir;
+      if (table.active() && table.depth_m(q) > 0) break;
+      if (taken.insert(voxel_key(q, o.voxel_m)).second) out.points.push_back(q);
     }
   }
   return out;

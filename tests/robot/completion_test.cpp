@@ -2,6 +2,8 @@
 // tested on the shape it assumes (a bar symmetric about the plane through its far silhouette).
 #include "prehend/robot/completion.h"
 
+#include "prehend/robot/close_hand.h"
+
 #include "prehend/geometry/random.h"
 
 #include <gtest/gtest.h>
@@ -126,6 +128,75 @@ TEST(MirrorCompletion, TooFewPointsAreReturnedUnchanged) {
   EXPECT_EQ(m.mirrored, 0u);
   EXPECT_EQ(m.graspable.size(), 2u);
   EXPECT_EQ(m.cloud.size(), 1u);
+}
+
+// A box |x| <= 1 cm, |y| <= 2 cm, |z| <= 3 cm seen by a camera on the +x axis: only its face
+// x = +1 cm is seen (every other face turns away from the eye or is edge-on).
+constexpr double kHx = 0.01, kHy = 0.02, kHz = 0.03;
+std::vector<Vec3> seen_face(double step) {
+  std::vector<Vec3> out;
+  for (double y = -kHy; y <= kHy + 1e-12; y += step)
+    for (double z = -kHz; z <= kHz + 1e-12; z += step) out.push_back(Vec3(kHx, y, z));
+  return out;
+}
+
+TEST(OcclusionShadow, FillsTheUnseenSpaceBehindTheSeenFaceToItsDepth) {
+  const Vec3 eye(1, 0, 0);
+  const std::vector<Vec3> face = seen_face(0.002);
+  const OcclusionShadow s = occlusion_shadow(face, eye, {}, {}, {.depth_m = 0.04, .voxel_m = 0.005});
+  EXPECT_EQ(s.casting, face.size());
+  ASSERT_FALSE(s.points.empty());
+  for (const Vec3& q : s.points) {
+    EXPECT_LT(q.x(), kHx - 0.004);           // behind the face, seen from the eye
+    EXPECT_GT(q.x(), kHx - 0.04 - 1e-9);     // no deeper than depth_m (rays almost along -x)
+  }
+  // Every point of the hidden box is within a voxel's diagonal of a sample.
+  for (double x = -kHx; x <= kHx - 0.005; x += 0.003)
+    for (double z = -0.025; z <= 0.025; z += 0.01) {
+      double nearest = 1e300;
+      for (const Vec3& q : s.points) nearest = std::min(nearest, (q - Vec3(x, 0.01, z)).norm());
+      EXPECT_LT(nearest, 0.005 * std::sqrt(3.0) + 1e-9) << x << " " << z;
+    }
+  // The graspable part casts no shadow (its hidden back is the mirror completion's), and the
+  // table cuts the shadow.
+  std::vector<Contact> graspable;
+  for (const Vec3& p : face) graspable.push_back({p, Vec3::UnitX()});
+  EXPECT_TRUE(occlusion_shadow(face, eye, graspable, {}).points.empty());
+  const OcclusionShadow cut = occlusion_shadow(face, Vec3(1, 0, 1), {}, SupportPlane{Vec3::UnitZ(), -kHz});
+  ASSERT_FALSE(cut.points.empty());
+  for (const Vec3& q : cut.points) EXPECT_GE(q.z(), -kHz);
+}
+
+// The BarrettHand from above (approach -z), palm 1 cm over the box: the fingers closing on the
+// unseen faces find nothing the camera saw and close through the real box; with the shadow in
+// the cloud they stop on it, outside the box (issue 16: "the hand starts N mm inside the object").
+TEST(OcclusionShadow, AFingerClosingIntoTheHiddenSideOfABoxIsStopped) {
+  const BarrettHandModel hand;
+  HandPose pose;
+  Eigen::Matrix3d r;
+  r.col(0) = Vec3::UnitX();
+  r.col(1) = -Vec3::UnitY();
+  r.col(2) = -Vec3::UnitZ();
+  pose.orientation = Eigen::Quaterniond(r);
+  const Vec3 palm = forward_kinematics(hand, pose).palm_center_m;
+  pose.wrist_position_m = Vec3(0, 0, kHz + 0.01) - palm;
+  std::vector<Vec3> solid;  // the real box, to measure how far the closed hand is inside it
+  for (double x = -kHx; x <= kHx + 1e-12; x += 0.002)
+    for (double y = -kHy; y <= kHy + 1e-12; y += 0.002)
+      for (double z = -kHz; z <= kHz + 1e-12; z += 0.002) solid.push_back(Vec3(x, y, z));
+  const std::vector<Vec3> face = seen_face(0.002);
+  const ClosedHand seen_only = close_fingers(hand, pose, face);
+  ASSERT_TRUE(seen_only.palm_clear);
+  const CollisionReport into = hand_collisions(hand, forward_kinematics(hand, seen_only.pose), solid, 0.0);
+  EXPECT_GT(into.max_depth_m, 0.006);  // the premise: without the shadow a link passes through the box
+  std::vector<Vec3> cloud = face;
+  const OcclusionShadow s = occlusion_shadow(face, Vec3(1, 0, 0), {}, {});
+  cloud.insert(cloud.end(), s.points.begin(), s.points.end());
+  const ClosedHand shadowed = close_fingers(hand, pose, cloud);
+  ASSERT_TRUE(shadowed.palm_clear);
+  const CollisionReport out = hand_collisions(hand, forward_kinematics(hand, shadowed.pose), solid, 0.0);
+  EXPECT_LT(out.max_depth_m, 0.004);  // at most a sample spacing
+  EXPECT_GT(shadowed.fingers_touching, seen_only.fingers_touching);
 }
 
 }  // namespace

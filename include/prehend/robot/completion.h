@@ -56,4 +56,33 @@ MirrorCompletion mirror_complete(std::span<const Contact> graspable, std::span<c
 /// contains up, so it stands perpendicular to the table).
 geometry::Vec3 mirror_axis(const geometry::Vec3& view_axis, const geometry::Vec3& up);
 
+// Issue 16 (session 9): the occlusion shadow. A depth camera sees each surface point along a ray
+// from its centre; the space behind that point along the ray is unseen, so possibly occupied.
+// Planning only on the seen points let fingers, palm and gripper pads close into the unseen side
+// of the object (measured: BH8 16 of 60 runs, Franka 6, "the hand starts N mm inside the
+// object" in the physics check). This is a HEURISTIC in its depth: the shadow of a seen point
+// not on the graspable part is taken as occupied for `depth_m` behind it (not to infinity: a
+// one-view scan would then forbid every hand behind the object) and never below the table; the
+// graspable part's hidden side is the mirror completion (its fingers must reach behind it), so
+// its points cast no shadow.
+struct ShadowOptions {
+  double depth_m = 0.04;           // how deep the shadow of a seen point goes along its ray
+  double voxel_m = 0.005;          // the shadow is sampled along each ray at this step, and one
+                                   // sample is kept per voxel of this edge
+  double graspable_near_m = 0.01;  // seen points this close to a graspable point cast no shadow
+};
+
+struct OcclusionShadow {
+  std::vector<geometry::Vec3> points;  // the samples of the occluded space
+  std::size_t casting = 0;             // seen points that cast a shadow
+};
+
+/// The occluded space behind the seen points `visible` of a camera at `eye_m`, sampled: for each
+/// point p farther than graspable_near_m from every point of `graspable` (the seen graspable
+/// points), p + t (p - eye)/|p - eye| for t = voxel_m, 2 voxel_m, ... up to depth_m, dropping
+/// samples below `table` (when active) and keeping the first sample in each voxel_m voxel.
+OcclusionShadow occlusion_shadow(std::span<const geometry::Vec3> visible, const geometry::Vec3& eye_m,
+                                 std::span<const Contact> graspable, const SupportPlane& table,
+                                 const ShadowOptions& options = {});
+
 }  // namespace prehend::robot
