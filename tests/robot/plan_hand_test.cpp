@@ -802,7 +802,15 @@ TEST_F(PlanHandRecognizerCli, ReportsEveryStage) {
   const std::size_t mirrored = complete["mirrored_points"].get<std::size_t>();
   EXPECT_GT(mirrored, 0u);
   EXPECT_EQ(recog["graspable_points"].get<std::size_t>() + mirrored, d["graspable_points"].get<std::size_t>());
-  EXPECT_EQ(d["cloud_points"].get<std::size_t>(), scan["points"].get<std::size_t>() + mirrored);
+  // Issue 16 (session 9): and the occlusion shadow (a heuristic too) adds its samples to the cloud.
+  const auto& shadow = complete["shadow"];
+  EXPECT_FALSE(shadow["heuristic"].get<std::string>().empty());
+  EXPECT_EQ(shadow["depth_m"].get<double>(), 0.04);
+  EXPECT_GT(shadow["points"].get<std::size_t>(), 0u);
+  EXPECT_GT(shadow["casting_points"].get<std::size_t>(), 0u);
+  EXPECT_LT(shadow["casting_points"].get<std::size_t>(), scan["points"].get<std::size_t>());  // not the handle's
+  EXPECT_EQ(d["cloud_points"].get<std::size_t>(),
+            scan["points"].get<std::size_t>() + mirrored + shadow["points"].get<std::size_t>());
   EXPECT_EQ(d["stages"][3]["ok"].get<bool>(), d["success"].get<bool>());
   EXPECT_LE(d["stages"][3]["seconds"].get<double>(), d["seconds"].get<double>());
   if (!d["success"].get<bool>()) {
