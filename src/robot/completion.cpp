@@ -2,6 +2,7 @@
 #include "prehend/robot/completion.h"
 
 #include "prehend/error.h"
+#include "prehend/geometry/knn.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -100,44 +101,24 @@ std::uint64_t voxel_key(const Vec3& p, double edge) {
   return key;
 }
 
-// Whether p lies within `r` of any of the points (a grid of cells of edge r over them).
-class NearSet {
- public:
-  NearSet(std::span<const Contact> points, double r) : r_(r) {
-    for (const Contact& c : points) cells_.insert(voxel_key(c.position_m, r_));
-    points_ = points;
-  }
-  [[nodiscard]] bool near(const Vec3& p) const {
-    if (points_.empty() || r_ <= 0) return false;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz)
-          if (cells_.count(voxel_key(p + r_ * Vec3(dx, dy, dz), r_))) return scan(p);
-    return false;
-  }
-
- private:
-  [[nodiscard]] bool scan(const Vec3& p) const {
-    for (const Contact& c : points_)
-      if ((c.position_m - p).squaredNorm() < r_ * r_) return true;
-    return false;
-  }
-  double r_;
-  std::unordered_set<std::uint64_t> cells_;
-  std::span<const Contact> points_;
-};
-
 }  // namespace
 
 OcclusionShadow occlusion_shadow(std::span<const Vec3> visible, const Vec3& eye_m, std::span<const Contact> graspable,
                                  const SupportPlane& table, const ShadowOptions& o) {
   PREHEND_CHECK(o.voxel_m > 0 && o.depth_m >= 0, "the shadow's voxel > 0 and depth >= 0");
   OcclusionShadow out;
-  const NearSet grasp(graspable, o.graspable_near_m);
+  std::vector<Vec3> grasp_points;
+  for (const Contact& c : graspable) grasp_points.push_back(c.position_m);
+  const geometry::PointKdTree grasp(std::move(grasp_points));
+  std::vector<geometry::Neighbor> nearest;
+  auto near_graspable = [&](const Vec3& p) {
+    return grasp.size() > 0 && grasp.knn(p, 1, nearest) == 1 &&
+           nearest[0].sq_dist < o.graspable_near_m * o.graspable_near_m;
+  };
   std::unordered_set<std::uint64_t> taken;
   for (const Vec3& p : visible) {
     const Vec3 ray = p - eye_m;
-    if (ray.norm() < 1e-9 || grasp.near(p)) continue;
+    if (ray.norm() < 1e-9 || near_graspable(p)) continue;
     const Vec3 dir = ray.normalized();
     ++out.casting;
     for (double t = o.voxel_m; t <= o.depth_m + 1e-12; t += o.voxel_m) {

@@ -64,15 +64,14 @@ PlanChecks plan_checks(const HandPlan& plan, double penetration_tolerance_m) {
 }
 
 std::string failure_reason(const HandPlan& plan, double penetration_tolerance_m) {
-  if (!plan.search.found())
-    return "no force-closure triplet with the hand's fingertip area among the graspable points";
-  if (plan.hand.starts == 0)
-    return "every approach to the force-closure triplets comes from under the table";
-  if (!plan.closed.palm_clear) return "the hand's palm is inside the object";
-  if (plan.below_table_m > penetration_tolerance_m) return "the closed hand goes through the table";
-  if (plan.closed.fingers_touching < 3)
+  const PlanChecks c = plan_checks(plan, penetration_tolerance_m);
+  if (!c.triplet) return "no force-closure triplet with the hand's fingertip area among the graspable points";
+  if (!c.configured) return "every approach to the force-closure triplets comes from under the table";
+  if (!c.palm_clear) return "the hand's palm is inside the object";
+  if (!c.closed_above_table) return "the closed hand goes through the table";
+  if (!c.three_fingers_touching)
     return "only " + std::to_string(plan.closed.fingers_touching) + " of 3 fingers touch the object when closed";
-  if (!plan.closed_quality.force_closure) return "the closed fingers' contacts are not in force closure";
+  if (!c.closed_force_closure) return "the closed fingers' contacts are not in force closure";
   return "";
 }
 

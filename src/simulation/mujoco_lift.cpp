@@ -374,14 +374,15 @@ struct Ramp {
 // Where the object is relative to the hand: its centre of mass in the hand frame and its
 // orientation (world; the hand does not turn, so a change of it is a turn in the hand).
 struct InHand {
-  Vec3 com = Vec3::Zero();
+  Vec3 com = Vec3::Zero();        // in the hand frame
+  Vec3 world_com = Vec3::Zero();  // in the world (the object's) frame
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
 };
 InHand in_hand(const mjData* d, int object, int hand, const Eigen::Matrix3d& rt) {
   const Vec3 com(d->xipos[3 * object], d->xipos[3 * object + 1], d->xipos[3 * object + 2]);
   const Vec3 hand_pos(d->xpos[3 * hand], d->xpos[3 * hand + 1], d->xpos[3 * hand + 2]);
   const mjtNum* q = d->xquat + 4 * object;
-  return {rt * (com - hand_pos), Eigen::Quaterniond(q[0], q[1], q[2], q[3])};
+  return {rt * (com - hand_pos), com, Eigen::Quaterniond(q[0], q[1], q[2], q[3])};
 }
 
 // Contacts of the object at the end with the hand (`hand_contacts`) and with the table.
@@ -456,7 +457,6 @@ LiftResult simulate(Run& run, const LiftOptions& o, const Eigen::Quaterniond& q,
   r.start_penetration_m = start_overlap(m, d, object);
   const Eigen::Matrix3d rt = q.normalized().toRotationMatrix().transpose();
   const InHand start = in_hand(d, object, hand, rt);
-  const Vec3 start_com(d->xipos[3 * object], d->xipos[3 * object + 1], d->xipos[3 * object + 2]);
   InHand closed, hold;  // at the end of the closing, at the start of the hold
   const int steps = static_cast<int>(std::ceil((o.close_s + o.lift_s + o.hold_s) / o.timestep_s));
   bool closed_taken = false, hold_taken = false;
@@ -479,8 +479,7 @@ LiftResult simulate(Run& run, const LiftOptions& o, const Eigen::Quaterniond& q,
   r.contacts_dropped = d->warning[mjWARN_CONTACTFULL].number + d->warning[mjWARN_CNSTRFULL].number;
   r.simulated_s = d->time;
   const InHand end = in_hand(d, object, hand, rt);
-  const Vec3 end_com(d->xipos[3 * object], d->xipos[3 * object + 1], d->xipos[3 * object + 2]);
-  r.object_rise_m = (end_com - start_com).dot(up);
+  r.object_rise_m = (end.world_com - start.world_com).dot(up);
   r.offset_change_m = (end.com - closed.com).norm();
   r.hold_drift_m = (end.com - hold.com).norm();
   r.turned_deg = end.q.angularDistance(closed.q) * 180 / 3.14159265358979323846;
@@ -611,9 +610,8 @@ LiftResult lift_parallel_jaw(const geometry::TriangleMesh& object, const robot::
     const double q0 = std::clamp(grasp.half_opening_m, 0.0, j.max_half_opening_m);
     run.d->qpos[run.m->jnt_qposadr[mj_name2id(run.m, mjOBJ_JOINT, "left")]] = q0;
     run.d->qpos[run.m->jnt_qposadr[mj_name2id(run.m, mjOBJ_JOINT, "right")]] = q0;
-    const double to = -j.finger_effort_n / kJawKp;
     return simulate(run, o, grasp.orientation, {q0, q0},
-                    {{3, q0, to, j.finger_velocity_mps}, {4, q0, to, j.finger_velocity_mps}});
+                    {{3, q0, past_closed, j.finger_velocity_mps}, {4, q0, past_closed, j.finger_velocity_mps}});
   });
 }
 
