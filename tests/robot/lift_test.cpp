@@ -33,12 +33,19 @@ Eigen::Quaterniond from_above() {
   return Eigen::Quaterniond(r);
 }
 
-TEST(Lift, ParallelJawPinchOnABoxHolds) {
-  const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
+// From above (closing along world x), the pads' centres at `pads_m`, each pad `half_opening_m`
+// from the closing axis.
+robot::JawPose pinch_from_above(const robot::ParallelJawModel& jaw, const Vec3& pads_m, double half_opening_m) {
   robot::JawPose pose;
   pose.orientation = from_above();
-  pose.wrist_position_m = Vec3(0, 0, 0.07 + jaw.pad_centre_m);  // pads 7 cm up the box's sides
-  pose.half_opening_m = 0.025 + 0.005;
+  pose.wrist_position_m = pads_m + Vec3(0, 0, jaw.pad_centre_m);
+  pose.half_opening_m = half_opening_m;
+  return pose;
+}
+
+TEST(Lift, ParallelJawPinchOnABoxHolds) {
+  const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
+  robot::JawPose pose = pinch_from_above(jaw, Vec3(0, 0, 0.07), 0.025 + 0.005);  // pads 7 cm up the box's sides
   const LiftResult r = lift_parallel_jaw(box(Vec3(0.05, 0.05, 0.1)), jaw, pose);
   EXPECT_TRUE(r.held) << r.problem;
   EXPECT_NEAR(r.object_rise_m, 0.10, 0.02);
@@ -89,10 +96,7 @@ TEST(Lift, GripperClosingAtItsRatedSpeedDoesNotKnockAStandingBarOver) {
 // 24 N of friction holds its 9.8 N (the old drive's 2 x 0.6 x 3 N = 3.6 N let it fall).
 TEST(Lift, GripperPressesAThinPartWithItsFullEffort) {
   const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
-  robot::JawPose pose;
-  pose.orientation = from_above();
-  pose.wrist_position_m = Vec3(0, 0, 0.07 + jaw.pad_centre_m);
-  pose.half_opening_m = 0.003 + 0.005;
+  robot::JawPose pose = pinch_from_above(jaw, Vec3(0, 0, 0.07), 0.003 + 0.005);
   LiftOptions o;
   o.object_mass_kg = 1.0;
   const LiftResult r = lift_parallel_jaw(box(Vec3(0.006, 0.05, 0.1)), jaw, pose, o);
@@ -162,10 +166,7 @@ TEST(Lift, AGripWellInsideItsFrictionConeDoesNotCreep) {
 // the hand (it collides with the hand, not only with the object), so the box stays down.
 TEST(Lift, GripperCannotReachThroughTheTable) {
   const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
-  robot::JawPose pose;
-  pose.orientation = from_above();
-  pose.wrist_position_m = Vec3(0, 0, -0.01 + jaw.pad_centre_m);
-  pose.half_opening_m = 0.03;
+  robot::JawPose pose = pinch_from_above(jaw, Vec3(0, 0, -0.01), 0.03);
   const LiftResult r = lift_parallel_jaw(box(Vec3(0.05, 0.05, 0.1)), jaw, pose);
   EXPECT_FALSE(r.held);
   EXPECT_LT(r.object_rise_m, 0.05) << r.problem;
@@ -175,10 +176,7 @@ TEST(Lift, GripperCannotReachThroughTheTable) {
 // inside the object's collision shape).
 TEST(Lift, ReportsAPoseThatStartsInsideTheObject) {
   const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
-  robot::JawPose pose;
-  pose.orientation = from_above();
-  pose.wrist_position_m = Vec3(0, 0, 0.07 + jaw.pad_centre_m);
-  pose.half_opening_m = 0.015;  // the pads' faces 1 cm inside the 5 cm box
+  robot::JawPose pose = pinch_from_above(jaw, Vec3(0, 0, 0.07), 0.015);  // the pads' faces 1 cm inside the 5 cm box
   const LiftResult inside = lift_parallel_jaw(box(Vec3(0.05, 0.05, 0.1)), jaw, pose);
   EXPECT_GT(inside.start_penetration_m, 0.005);
   // Session 9: no verdict from a start inside the object (it was "held": MuJoCo pushed the pads
@@ -191,10 +189,7 @@ TEST(Lift, ReportsAPoseThatStartsInsideTheObject) {
 
 TEST(Lift, SameSeedSameResult) {
   const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
-  robot::JawPose pose;
-  pose.orientation = from_above();
-  pose.wrist_position_m = Vec3(0.004, -0.003, 0.07 + jaw.pad_centre_m);
-  pose.half_opening_m = 0.03;
+  robot::JawPose pose = pinch_from_above(jaw, Vec3(0.004, -0.003, 0.07), 0.03);
   LiftOptions o;
   o.seed = 7;
   const auto mesh = box(Vec3(0.05, 0.05, 0.1));
