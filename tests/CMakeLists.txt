@@ -62,7 +62,7 @@ else()
   message(WARNING "node not found: the browser test web_annotate_browser is not registered (scripts/install-deps)")
 endif()
 # tests/robot/lift_test.cpp runs the MuJoCo lift (simulation)
-prehend_tests(robot prehend::robot prehend::simulation prehend::io prehend::geometry nlohmann_json::nlohmann_json)
+prehend_tests(robot prehend::robot prehend::simulation prehend::synth prehend::io prehend::geometry nlohmann_json::nlohmann_json)
 add_dependencies(prehend_robot_tests prehend)  # plan-hand CLI tests run the executable
 prehend_tests(synth prehend::synth prehend::io prehend::geometry nlohmann_json::nlohmann_json
               TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKMesh TKPrim

@@ -39,7 +39,12 @@ std::array<OrientedBox, 5> jaw_boxes(const ParallelJawModel& jaw, const JawPose&
 
 CollisionReport jaw_collisions(const ParallelJawModel& jaw, const JawPose& pose,
                                std::span<const Vec3> cloud_m, double tolerance_m) {
-  const auto boxes = jaw_boxes(jaw, pose);
+  auto boxes = jaw_boxes(jaw, pose);
+  // Session 10: each finger's box reaches 2 x tolerance into the body and into its pad (inside
+  // the union: the finger's section lies within both), so a point where two boxes meet counts by
+  // its depth in the union. Until then such a point was shallow in each box: a cage wall through
+  // the finger joints, 45 mm behind the pads, passed the test (PlanHand.GripperTriesEvery...).
+  for (int f = 1; f <= 2; ++f) boxes[f].half_m.z() += 2 * tolerance_m;
   CollisionReport r;
   for (const Vec3& q : cloud_m) {
     double depth = -1e300;
@@ -76,11 +81,36 @@ double antipodal_angle_rad(const ContactPair& pair) {
 
 namespace {
 
+// Session 10: the pads close along the bisector of the two inward normals (-n0 and n1 point
+// along the closing line of an antipodal pair), not along the line through the two points: two
+// points on parallel faces drawn 16 mm apart across a 16 mm bar can lie 5 mm apart along it, and
+// pads closing along that 18-degree line meet the faces with opposite corners, a couple that
+// twisted the bar out of the pads (traced on a 200 x 16 x 5 mm bar). Where the normals oppose
+// each other (the bisector vanishes) the line through the points is kept.
+Vec3 closing_axis(const ContactPair& c) {
+  const Vec3 d = (c[1].position_m - c[0].position_m).normalized();
+  Vec3 a = c[1].normal_out - c[0].normal_out;
+  if (a.norm() < 1e-9) return d;
+  a.normalize();
+  return a.dot(d) > 0 ? a : d;
+}
+
+// Whether both contacts lie on the pads' faces at `pose`, at least margin_m from the pads' ends
+// along the approach.
+bool contacts_on_pads(const ContactPair& c, const ParallelJawModel& jaw, const JawPose& pose, double margin_m) {
+  const Eigen::Matrix3d r = pose.orientation.normalized().toRotationMatrix();
+  for (const Contact& k : c) {
+    const double z = (r.transpose() * (k.position_m - pose.wrist_position_m)).z();
+    if (std::abs(z - jaw.pad_centre_m) > jaw.pad_half_m.z() - margin_m) return false;
+  }
+  return true;
+}
+
 // The pre-grasp pose for a pair with approach angle theta about the closing axis: the pads'
 // centres on the contacts' midpoint, the left pad (+y) towards contact 1.
 JawPose pose_for(const ContactPair& c, const ParallelJawModel& jaw, double theta,
                  double clearance_m, const Vec3& outward, double shift_m) {
-  const Vec3 y = (c[1].position_m - c[0].position_m).normalized();
+  const Vec3 y = closing_axis(c);
   // A basis of the plane normal to y, starting from the direction away from the object.
   Vec3 a = outward - outward.dot(y) * y;
   if (a.norm() < 1e-9) a = y.unitOrthogonal();
@@ -95,7 +125,7 @@ JawPose pose_for(const ContactPair& c, const ParallelJawModel& jaw, double theta
   p.orientation = Eigen::Quaterniond(r);
   const Vec3 mid = 0.5 * (c[0].position_m + c[1].position_m);
   p.wrist_position_m = mid - (jaw.pad_centre_m + shift_m) * z;  // shift_m: the contacts towards the pads' tips
-  p.half_opening_m = 0.5 * (c[1].position_m - c[0].position_m).norm() + clearance_m;
+  p.half_opening_m = 0.5 * std::abs((c[1].position_m - c[0].position_m).dot(y)) + clearance_m;
   return p;
 }
 
@@ -167,6 +197,8 @@ std::vector<JawPose> poses_above_table(const ContactPair& c, const ParallelJawMo
                                        const Vec3& outward, int* refused) {
   constexpr int kShiftSteps = 4;
   constexpr double kPadEdgeMarginM = 0.002;
+  constexpr double kRestGapM = 0.0005;
+  constexpr double kTipMarginM = 0.0005;
   const double max_shift = std::max(jaw.pad_half_m.z() - kPadEdgeMarginM, 0.0);
   std::vector<JawPose> above;
   for (int a = 0; a < options.approach_steps; ++a) {
@@ -174,8 +206,24 @@ std::vector<JawPose> poses_above_table(const ContactPair& c, const ParallelJawMo
     const double theta = (a % 2 == 1 ? 1 : -1) * 2 * std::numbers::pi * m / options.approach_steps;
     bool placed = false;
     for (int k = 0; k <= kShiftSteps && !placed; ++k) {
-      const JawPose pose = pose_for(c, jaw, theta, options.clearance_m, outward, max_shift * k / kShiftSteps);
-      placed = jaw_below_table_m(jaw, pose, options.table) <= options.penetration_tolerance_m;
+      JawPose pose = pose_for(c, jaw, theta, options.clearance_m, outward, max_shift * k / kShiftSteps);
+      // Session 10: a pose that reaches the table is raised along up until its lowest corner is
+      // kRestGapM above it, and kept while both contacts stay kTipMarginM inside the pads' faces.
+      // Until then a pose up to the 2 mm tolerance into the table was planned, and the simulated
+      // arm pressed its pads into the table: the pads dragged on it and did not close (traced,
+      // wrench_009 view 0, the Franka's fingers 3-14 mm short of closed after 0.4 s of closing).
+      // The raise is along the pads' faces (up without its part along the closing axis), so the
+      // pads keep their places across the pair; a closing axis within 60 deg of up gets none.
+      const double below = options.table.active() ? jaw_below_table_m(jaw, pose, options.table) : -1e300;
+      placed = below <= -kRestGapM;
+      if (!placed && below <= options.penetration_tolerance_m + max_shift) {
+        const Vec3 up = options.table.up.normalized(), y = pose.orientation.toRotationMatrix().col(1);
+        const Vec3 along = up - up.dot(y) * y;
+        if (along.norm() >= 0.5) {
+          pose.wrist_position_m += (below + kRestGapM) / along.squaredNorm() * along;
+          placed = contacts_on_pads(c, jaw, pose, kTipMarginM);
+        }
+      }
       if (placed) above.push_back(pose);
     }
     if (!placed) ++*refused;

@@ -8,10 +8,17 @@
 #include "prehend/geometry/sampling.h"
 #include "prehend/robot/close_hand.h"
 #include "prehend/robot/hand_model.h"
+#include "prehend/io/read_model.h"
+#include "prehend/io/write_mesh.h"
+#include "prehend/synth/catalogue.h"
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <numbers>
+#include <string>
+
+#include <unistd.h>
 
 namespace prehend::simulation {
 namespace {
@@ -102,6 +109,37 @@ TEST(Lift, GripperPressesAThinPartWithItsFullEffort) {
   const LiftResult r = lift_parallel_jaw(box(Vec3(0.006, 0.05, 0.1)), jaw, pose, o);
   EXPECT_TRUE(r.held) << r.problem;
   EXPECT_GT(r.object_rise_m, 0.08);
+}
+
+// Session 10 (traced: the end-to-end study's pliers_018, view 3, the Franka Hand): the synthetic
+// catalogue's pliers (seed 2, object 18, y up) lying flat, pinched with the pose plan-hand planned
+// on that view's cloud. Each pad is a stack of 5 boxes 4 mm tall in the simulator: with one 20 mm
+// box, MuJoCo 2.2's MPR takes the contact normal along the line between the centres of the
+// pliers' convex piece and of the pad, which for a pad pinching a thin part near its tip points
+// steeply down (traced on wrench_009: 26 N pressing the part into the table); the pads then slid
+// over the pliers as the hand rose ("the object stayed down"), and held them with the stack.
+TEST(Lift, GripperPinchesFlatPliersLyingOnTheTable) {
+  synth::CatalogueOptions catalogue;
+  catalogue.count = 19;
+  catalogue.seed = 2;
+  const synth::SynthObject object = synth::build_object(synth::draw_catalogue(catalogue)[18]);
+  ASSERT_EQ(object.spec.name, "pliers_018");
+  // Through the STL file and its reader, as the study's plan-hand read it (float vertices, welded):
+  // the simulation is sensitive to the mesh's last bits.
+  const std::string stl = (std::filesystem::temp_directory_path() / ("prehend_lift_pliers_" + std::to_string(::getpid()) + ".stl")).string();
+  io::write_stl_binary(object.mesh, stl);
+  const geometry::TriangleMesh pliers = io::read_model(stl).mesh;
+  std::filesystem::remove(stl);
+  const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
+  robot::JawPose pose;  // as plan-hand planned it (docs/barrett-hand.md, "Session 10")
+  pose.orientation = Eigen::Quaterniond(0.453654, -0.076236, -0.539394, 0.705295).normalized();
+  pose.wrist_position_m = Vec3(0.074582, 0.085611, -0.024998);
+  pose.half_opening_m = 0.021306;
+  LiftOptions o;
+  o.up = Vec3::UnitY();
+  const LiftResult lift = lift_parallel_jaw(pliers, jaw, pose, o);
+  EXPECT_TRUE(lift.held) << lift.problem;
+  EXPECT_GT(lift.object_rise_m, 0.08);
 }
 
 // The verdict is taken at the object's centre of mass, not at its frame's origin (session 9:

@@ -219,7 +219,12 @@ TEST(PlanHand, GripperPinchesNearTheCentreOfMassAndOpensWide) {
   JawPlanOptions narrow = o;
   narrow.open_wide = false;
   const JawPlan planned = plan_parallel_jaw(sides, s.points, jaw, narrow);
-  EXPECT_NEAR(planned.pose.half_opening_m, 0.5 * (planned.contacts[1].position_m - planned.contacts[0].position_m).norm() + o.clearance_m, 1e-12);
+  // Session 10: the pads close along the normals' bisector (the pose's y), so the opening is
+  // the pair's width along it.
+  const Vec3 closing = planned.pose.orientation.toRotationMatrix().col(1);
+  EXPECT_NEAR(planned.pose.half_opening_m,
+              0.5 * std::abs((planned.contacts[1].position_m - planned.contacts[0].position_m).dot(closing)) + o.clearance_m, 1e-12);
+  EXPECT_GT(std::abs(closing.dot((planned.contacts[1].normal_out - planned.contacts[0].normal_out).normalized())), 1 - 1e-9);
 }
 
 // Session 8 (traced on the end-to-end study: pliers_018, view 2, lying flat: 600 graspable
@@ -275,6 +280,42 @@ TEST(PlanHand, GripperHoldsAThinFlatPartOnThePadsTips) {
   }
 }
 
+// Session 10 (traced: wrench_009 view 0, 5.1 mm thick, lying flat): a pose that reaches the table
+// rests on it instead, its lowest corner 0.5 mm above, the contacts still on the pads' faces.
+// Until then poses up to the 2 mm tolerance into the table were planned, and in the simulator the
+// arm pressed the pads into the table, where they dragged and did not close. A 4 mm bar on the
+// table, its long sides graspable (contacts 0-4 mm up).
+TEST(PlanHand, GripperPadsRestOnTheTableNotInIt) {
+  geometry::Random rng(7);
+  const auto s = geometry::sample_surface(geometry::make_box(Vec3(0.20, 0.03, 0.004), Vec3(0, 0, 0.002)), 6000, {}, rng);
+  std::vector<Contact> sides;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (std::abs(s.normals[i].y()) > 0.9) sides.push_back({s.points[i], s.normals[i]});
+  const ParallelJawModel jaw = load_hand("franka-hand").jaw;
+  JawPlanOptions o;
+  o.table = {Vec3::UnitZ(), 0.0};
+  const JawPlan plan = plan_parallel_jaw(sides, s.points, jaw, o);
+  ASSERT_TRUE(plan.success) << failure_reason(plan);
+  EXPECT_LE(jaw_below_table_m(jaw, plan.pose, o.table), -0.0005 + 1e-9);
+  const Eigen::Matrix3d r = plan.pose.orientation.toRotationMatrix();
+  for (const Contact& c : plan.contacts) {
+    const double z = (r.transpose() * (c.position_m - plan.pose.wrist_position_m)).z();
+    EXPECT_LE(std::abs(z - jaw.pad_centre_m), jaw.pad_half_m.z() - 0.0005);  // on the pad's face
+  }
+}
+
+// Session 10: a cloud point where a finger's box meets the body's (the finger joint) lies deep in
+// the gripper though shallow in each box; jaw_collisions counts it.
+TEST(PlanHand, GripperCollisionsCountAPointAtTheFingerJoint) {
+  const ParallelJawModel jaw = load_hand("franka-hand").jaw;
+  JawPose pose;
+  pose.half_opening_m = 0.03;
+  const Vec3 joint(0, pose.half_opening_m + jaw.finger_half_m.y(), jaw.finger_joint_m);  // hand frame = object frame
+  for (const OrientedBox& b : jaw_boxes(jaw, pose)) EXPECT_LE(box_depth_m(b, joint), 1e-12);
+  const std::vector<Vec3> cloud{joint};
+  EXPECT_EQ(jaw_collisions(jaw, pose, cloud, 0.002).penetrating_points, 1);
+}
+
 // A hand that cannot close on anything: a 40 cm cube (wider than the hand's aperture: the
 // fingers close on air, or no small triangle of contacts is in force closure) and a 3 mm cube
 // (smaller than the fingertips' area) give no grasp, and the plan says why in one line, the
@@ -282,7 +323,10 @@ TEST(PlanHand, GripperHoldsAThinFlatPartOnThePadsTips) {
 // Session 9: the gripper tries every antipodal pair (above the table) for a pose clear of the
 // cloud before it says there is none; until then it stopped after 24 pairs (mug_006 view 1 of the
 // study: no clear pose after 24 of its 117 pairs; with all 117 still none). A 4 cm cube whose two
-// x faces are graspable, caged in a closed 12 cm box of points: every pose collides.
+// x faces are graspable, caged in a closed 12 cm box of points: every pose collides. (Session
+// 10: with the pads closing along the faces' normals (x) a pose from +y put the cage's wall
+// through the finger joints, where finger and body boxes meet: 0.6 mm deep in each, within the
+// 2 mm tolerance, it was clear until jaw_collisions counted a point's depth in their union.)
 TEST(PlanHand, GripperTriesEveryAntipodalPairBeforeSayingNoPoseIsClear) {
   geometry::Random rng(4);
   const auto cube = geometry::sample_surface(geometry::make_box(Vec3(0.04, 0.04, 0.04)), 2000, {}, rng);
