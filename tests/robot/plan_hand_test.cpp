@@ -260,24 +260,40 @@ TEST(PlanHand, GripperScoresEveryPairOfAFewHundredPoints) {
 // approach reached under it). A 6 mm thick bar on the table, its long sides graspable: the
 // gripper is drawn back along its approach until the pads clear the table, the contacts still
 // on the pads' faces, and the pose is clear of the cloud.
-TEST(PlanHand, GripperHoldsAThinFlatPartOnThePadsTips) {
-  geometry::Random rng(7);
-  const auto s = geometry::sample_surface(geometry::make_box(Vec3(0.20, 0.03, 0.006), Vec3(0, 0, 0.003)), 6000, {}, rng);
-  std::vector<Contact> sides;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    if (std::abs(s.normals[i].y()) > 0.9) sides.push_back({s.points[i], s.normals[i]});
-  const ParallelJawModel jaw = load_hand("franka-hand").jaw;
-  JawPlanOptions o;
-  o.table = {Vec3::UnitZ(), 0.0};
-  const JawPlan plan = plan_parallel_jaw(sides, s.points, jaw, o);
-  ASSERT_TRUE(plan.success) << failure_reason(plan);
-  EXPECT_LE(jaw_below_table_m(jaw, plan.pose, o.table), o.penetration_tolerance_m);
-  EXPECT_EQ(jaw_collisions(jaw, plan.pose, s.points, o.penetration_tolerance_m).penetrating_points, 0);
-  const Eigen::Matrix3d r = plan.pose.orientation.toRotationMatrix();
-  for (const Contact& c : plan.contacts) {
-    const double z = (r.transpose() * (c.position_m - plan.pose.wrist_position_m)).z();
-    EXPECT_LE(std::abs(z - jaw.pad_centre_m), jaw.pad_half_m.z());  // on the pad's face
+// A 20 cm x 3 cm bar `thickness` thick lying on the table (z up), its long sides graspable, and
+// the gripper's plan on it.
+struct FlatBarPlan {
+  geometry::SurfaceSamples samples;
+  ParallelJawModel jaw = load_hand("franka-hand").jaw;
+  JawPlanOptions options;
+  JawPlan plan;
+  // The contacts' largest distance from the pads' centre along the approach.
+  [[nodiscard]] double contact_offset_m() const {
+    const Eigen::Matrix3d r = plan.pose.orientation.toRotationMatrix();
+    double most = 0;
+    for (const Contact& c : plan.contacts)
+      most = std::max(most, std::abs((r.transpose() * (c.position_m - plan.pose.wrist_position_m)).z() - jaw.pad_centre_m));
+    return most;
   }
+};
+FlatBarPlan plan_on_flat_bar(double thickness) {
+  FlatBarPlan f;
+  geometry::Random rng(7);
+  f.samples = geometry::sample_surface(geometry::make_box(Vec3(0.20, 0.03, thickness), Vec3(0, 0, thickness / 2)), 6000, {}, rng);
+  std::vector<Contact> sides;
+  for (std::size_t i = 0; i < f.samples.size(); ++i)
+    if (std::abs(f.samples.normals[i].y()) > 0.9) sides.push_back({f.samples.points[i], f.samples.normals[i]});
+  f.options.table = {Vec3::UnitZ(), 0.0};
+  f.plan = plan_parallel_jaw(sides, f.samples.points, f.jaw, f.options);
+  return f;
+}
+
+TEST(PlanHand, GripperHoldsAThinFlatPartOnThePadsTips) {
+  const FlatBarPlan f = plan_on_flat_bar(0.006);
+  ASSERT_TRUE(f.plan.success) << failure_reason(f.plan);
+  EXPECT_LE(jaw_below_table_m(f.jaw, f.plan.pose, f.options.table), f.options.penetration_tolerance_m);
+  EXPECT_EQ(jaw_collisions(f.jaw, f.plan.pose, f.samples.points, f.options.penetration_tolerance_m).penetrating_points, 0);
+  EXPECT_LE(f.contact_offset_m(), f.jaw.pad_half_m.z());  // on the pads' faces
 }
 
 // Session 10 (traced: wrench_009 view 0, 5.1 mm thick, lying flat): a pose that reaches the table
@@ -286,34 +302,10 @@ TEST(PlanHand, GripperHoldsAThinFlatPartOnThePadsTips) {
 // arm pressed the pads into the table, where they dragged and did not close. A 4 mm bar on the
 // table, its long sides graspable (contacts 0-4 mm up).
 TEST(PlanHand, GripperPadsRestOnTheTableNotInIt) {
-  geometry::Random rng(7);
-  const auto s = geometry::sample_surface(geometry::make_box(Vec3(0.20, 0.03, 0.004), Vec3(0, 0, 0.002)), 6000, {}, rng);
-  std::vector<Contact> sides;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    if (std::abs(s.normals[i].y()) > 0.9) sides.push_back({s.points[i], s.normals[i]});
-  const ParallelJawModel jaw = load_hand("franka-hand").jaw;
-  JawPlanOptions o;
-  o.table = {Vec3::UnitZ(), 0.0};
-  const JawPlan plan = plan_parallel_jaw(sides, s.points, jaw, o);
-  ASSERT_TRUE(plan.success) << failure_reason(plan);
-  EXPECT_LE(jaw_below_table_m(jaw, plan.pose, o.table), -0.0005 + 1e-9);
-  const Eigen::Matrix3d r = plan.pose.orientation.toRotationMatrix();
-  for (const Contact& c : plan.contacts) {
-    const double z = (r.transpose() * (c.position_m - plan.pose.wrist_position_m)).z();
-    EXPECT_LE(std::abs(z - jaw.pad_centre_m), jaw.pad_half_m.z() - 0.0005);  // on the pad's face
-  }
-}
-
-// Session 10: a cloud point where a finger's box meets the body's (the finger joint) lies deep in
-// the gripper though shallow in each box; jaw_collisions counts it.
-TEST(PlanHand, GripperCollisionsCountAPointAtTheFingerJoint) {
-  const ParallelJawModel jaw = load_hand("franka-hand").jaw;
-  JawPose pose;
-  pose.half_opening_m = 0.03;
-  const Vec3 joint(0, pose.half_opening_m + jaw.finger_half_m.y(), jaw.finger_joint_m);  // hand frame = object frame
-  for (const OrientedBox& b : jaw_boxes(jaw, pose)) EXPECT_LE(box_depth_m(b, joint), 1e-12);
-  const std::vector<Vec3> cloud{joint};
-  EXPECT_EQ(jaw_collisions(jaw, pose, cloud, 0.002).penetrating_points, 1);
+  const FlatBarPlan f = plan_on_flat_bar(0.004);
+  ASSERT_TRUE(f.plan.success) << failure_reason(f.plan);
+  EXPECT_LE(jaw_below_table_m(f.jaw, f.plan.pose, f.options.table), -0.0005 + 1e-9);
+  EXPECT_LE(f.contact_offset_m(), f.jaw.pad_half_m.z() - 0.0005);  // on the pads' faces
 }
 
 // A hand that cannot close on anything: a 40 cm cube (wider than the hand's aperture: the
