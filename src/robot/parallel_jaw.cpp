@@ -95,13 +95,15 @@ Vec3 closing_axis(const ContactPair& c) {
   return a.dot(d) > 0 ? a : d;
 }
 
-// Whether both contacts lie on the pads' faces at `pose`, at least margin_m from the pads' ends
-// along the approach.
+// Whether both contacts lie on the pads' faces at `pose`, at least margin_m inside their edges
+// (along the approach, z, and across the pad, x).
 bool contacts_on_pads(const ContactPair& c, const ParallelJawModel& jaw, const JawPose& pose, double margin_m) {
   const Eigen::Matrix3d r = pose.orientation.normalized().toRotationMatrix();
   for (const Contact& k : c) {
-    const double z = (r.transpose() * (k.position_m - pose.wrist_position_m)).z();
-    if (std::abs(z - jaw.pad_centre_m) > jaw.pad_half_m.z() - margin_m) return false;
+    const Vec3 local = r.transpose() * (k.position_m - pose.wrist_position_m);
+    if (std::abs(local.z() - jaw.pad_centre_m) > jaw.pad_half_m.z() - margin_m ||
+        std::abs(local.x()) > jaw.pad_half_m.x() - margin_m)
+      return false;
   }
   return true;
 }
@@ -216,7 +218,7 @@ std::vector<JawPose> poses_above_table(const ContactPair& c, const ParallelJawMo
       // pads keep their places across the pair; a closing axis within 60 deg of up gets none.
       const double below = options.table.active() ? jaw_below_table_m(jaw, pose, options.table) : -1e300;
       placed = below <= -kRestGapM;
-      if (!placed && below <= options.penetration_tolerance_m + max_shift) {
+      if (!placed) {
         const Vec3 up = options.table.up.normalized(), y = pose.orientation.toRotationMatrix().col(1);
         const Vec3 along = up - up.dot(y) * y;
         if (along.norm() >= 0.5) {
