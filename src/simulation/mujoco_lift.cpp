@@ -492,25 +492,36 @@ LiftResult simulate(Run& run, const LiftOptions& o, const Eigen::Quaterniond& q,
 
 namespace {
 
-// Session 10: a BH8 link as kLinkSegments capsules end to end along x (the same shape) and its
-// fingertip pad as kPadSegments boxes along the link, for MPR's normals (pad_segments below).
-constexpr int kLinkSegments = 3;
-constexpr int kPadSegments = 5;
+// Session 10: the hand's contact shapes cut into short pieces (the same volume). MuJoCo 2.2 finds
+// a mesh-box or mesh-capsule contact by MPR, whose normal follows the line between the two
+// shapes' centres: a 20 mm pad pinching a part near its tip had its centre far above the part,
+// and the contact normal tilted to vertical (traced, wrench_009 view 0: 26 N pressing the part
+// down, the pads sliding over it when the hand rose). A short piece beside the part has its
+// centre level with it, and its normal is the side's (Lift.GripperPinchesFlatPliersLyingOnTheTable:
+// stayed down with one pad box, held with the stack).
+constexpr int kLinkSegments = 3;  // capsules per BH8 link
+constexpr int kPadSegments = 5;   // boxes per pad (BH8 and gripper)
+
+// A link of `length_m` along x from the body's origin as kLinkSegments capsules end to end.
 std::string capsule_segments(double length_m, double radius_m, const std::string& friction) {
   std::string x;
   for (int i = 0; i < kLinkSegments; ++i)
-    x += "<geom type=\"capsule\" fromto=\"" + std::to_string(length_m * i / kLinkSegments) + " 0 0 " +
-         std::to_string(length_m * (i + 1) / kLinkSegments) + " 0 0\" size=\"" + std::to_string(radius_m) + "\" " +
+    x += "<geom type=\"capsule\" fromto=\"" + v3(Vec3(length_m * i / kLinkSegments, 0, 0)) + " " +
+         v3(Vec3(length_m * (i + 1) / kLinkSegments, 0, 0)) + "\" size=\"" + std::to_string(radius_m) + "\" " +
          kHandGeom + friction + "/>\n";
   return x;
 }
-std::string barrett_pad_segments(const robot::BarrettHandModel& h, const std::string& friction) {
+
+// The box at `centre_m` with half extents `half_m` as kPadSegments boxes along `axis` (0-2).
+std::string box_segments(const Vec3& centre_m, const Vec3& half_m, int axis, const std::string& friction) {
+  Vec3 half = half_m;
+  half[axis] /= kPadSegments;
   std::string x;
-  const double half = h.pad_length_m / 2 / kPadSegments;
-  for (int i = 0; i < kPadSegments; ++i)
-    x += "<geom type=\"box\" pos=\"" + std::to_string(h.a3_m - h.pad_length_m + (2 * i + 1) * half) + " " +
-         std::to_string(h.d3_m / 2) + " 0\" size=\"" + std::to_string(half) + " " + std::to_string(h.d3_m / 2) + " " +
-         std::to_string(h.pad_half_width_m) + "\" " + kHandGeom + friction + "/>\n";
+  for (int i = 0; i < kPadSegments; ++i) {
+    Vec3 c = centre_m;
+    c[axis] += -half_m[axis] + (2 * i + 1) * half[axis];
+    x += "<geom type=\"box\" pos=\"" + v3(c) + "\" size=\"" + v3(half) + "\" " + kHandGeom + friction + "/>\n";
+  }
   return x;
 }
 
@@ -546,7 +557,9 @@ LiftResult lift_barrett(const geometry::TriangleMesh& object, const robot::Barre
           << quat(about_z(h.phi3_rad)) << "\">\n"
           << "<joint name=\"" << f << "d\" type=\"hinge\" axis=\"0 0 1\" limited=\"true\" range=\"0 "
           << distal_max << "\" damping=\"0.02\" armature=\"0.005\"/>\n"
-          << capsule_segments(h.a3_m, h.link_radius_m, fr) << barrett_pad_segments(h, fr)
+          << capsule_segments(h.a3_m, h.link_radius_m, fr)
+          << box_segments(Vec3(h.a3_m - h.pad_length_m / 2, h.d3_m / 2, 0),
+                          Vec3(h.pad_length_m / 2, h.d3_m / 2, h.pad_half_width_m), 0, fr)
           << "</body>\n</body>\n</body>\n";
   }
   s.xml << "</body>\n</worldbody>\n<equality>\n";
@@ -588,29 +601,6 @@ LiftResult lift_barrett(const geometry::TriangleMesh& object, const robot::Barre
 // from session 5 (no figure for it in franka_description).
 constexpr double kJawKp = 2000;
 
-namespace {
-
-// Session 10: each pad as a stack of kPadSegments boxes along its height (the same volume).
-// MuJoCo 2.2 finds a mesh-box contact by MPR, whose normal follows the line between the two
-// shapes' centres: a pad pinching a part near its tip had its centre far above the part, and
-// the contact normal tilted to vertical (traced, wrench_009 view 0: 26 N pressing the part down,
-// the pads sliding over it when the hand rose). A short box beside the part has its centre level
-// with it, and its normal is the side's (Lift.GripperPinchesFlatPliersLyingOnTheTable: stayed down
-// with one box, held with the stack). The BH8's links and pads are cut the same way.
-std::string pad_segments(const robot::ParallelJawModel& j, const std::string& friction) {
-  std::string x;
-  const double h = j.pad_half_m.z() / kPadSegments;
-  for (int i = 0; i < kPadSegments; ++i) {
-    const double z = j.pad_centre_m - j.finger_joint_m - j.pad_half_m.z() + (2 * i + 1) * h;
-    x += "<geom type=\"box\" pos=\"0 " + std::to_string(j.pad_half_m.y()) + " " + std::to_string(z) + "\" size=\"" +
-         std::to_string(j.pad_half_m.x()) + " " + std::to_string(j.pad_half_m.y()) + " " + std::to_string(h) + "\" " +
-         kHandGeom + friction + "/>\n";
-  }
-  return x;
-}
-
-}  // namespace
-
 LiftResult lift_parallel_jaw(const geometry::TriangleMesh& object, const robot::ParallelJawModel& j,
                              const robot::JawPose& grasp, const LiftOptions& o) {
   if (object.empty()) throw InputError("object mesh", "no triangles");
@@ -631,7 +621,9 @@ LiftResult lift_parallel_jaw(const geometry::TriangleMesh& object, const robot::
           << j.max_half_opening_m << "\" damping=\"5\" armature=\"0.1\"/>\n"
           << "<geom type=\"box\" pos=\"0 " << j.finger_half_m.y() << " " << finger_half_z << "\" size=\""
           << j.finger_half_m.x() << " " << j.finger_half_m.y() << " " << finger_half_z << "\" "
-          << kHandGeom << fr << "/>\n" << pad_segments(j, fr) << "</body>\n";
+          << kHandGeom << fr << "/>\n"
+          << box_segments(Vec3(0, j.pad_half_m.y(), j.pad_centre_m - j.finger_joint_m), j.pad_half_m, 2, fr)
+          << "</body>\n";
   }
   s.xml << "</body>\n</worldbody>\n<equality>\n<joint joint1=\"right\" joint2=\"left\" polycoef=\"0 1 0 0 0\"/>\n"
         << "</equality>\n<actuator>\n" << hand_actuators();

@@ -11,14 +11,12 @@
 #include "prehend/io/read_model.h"
 #include "prehend/io/write_mesh.h"
 #include "prehend/synth/catalogue.h"
+#include "support/test_support.h"
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <numbers>
 #include <string>
-
-#include <unistd.h>
 
 namespace prehend::simulation {
 namespace {
@@ -126,10 +124,10 @@ TEST(Lift, GripperPinchesFlatPliersLyingOnTheTable) {
   ASSERT_EQ(object.spec.name, "pliers_018");
   // Through the STL file and its reader, as the study's plan-hand read it (float vertices, welded):
   // the simulation is sensitive to the mesh's last bits.
-  const std::string stl = (std::filesystem::temp_directory_path() / ("prehend_lift_pliers_" + std::to_string(::getpid()) + ".stl")).string();
+  const test::TempDir dir("prehend_lift_");
+  const std::string stl = dir.path("pliers_018.stl");
   io::write_stl_binary(object.mesh, stl);
   const geometry::TriangleMesh pliers = io::read_model(stl).mesh;
-  std::filesystem::remove(stl);
   const robot::ParallelJawModel jaw = robot::load_hand("franka-hand").jaw;
   robot::JawPose pose;  // as plan-hand planned it (docs/barrett-hand.md, "Session 10")
   pose.orientation = Eigen::Quaterniond(0.453654, -0.076236, -0.539394, 0.705295).normalized();
