@@ -257,6 +257,17 @@ class DataReader {
     return static_cast<std::uint64_t>(c);
   }
 
+  // A face's vertex index: a whole number a vertex count can hold (ascii data may hold any
+  // number, and one past the int64 range must not reach the cast); add_face checks it
+  // against the vertex count.
+  std::int64_t index(Type type) {
+    const double v = value(type);
+    if (!(std::fabs(v) <= static_cast<double>(std::numeric_limits<std::int32_t>::max())) ||
+        v != std::floor(v))
+      throw InputError(path_, where() + ": bad vertex index " + std::to_string(v));
+    return static_cast<std::int64_t>(v);
+  }
+
   std::size_t remaining_bytes() const {
     return data_.size() - (encoding_ == Encoding::Ascii ? lines_.offset() : pos_);
   }
@@ -394,8 +405,10 @@ void read_instance(DataReader& data, const Element& e, std::uint64_t i,
     const bool keep = keep_list && p == *keep_list;
     if (keep) polygon.clear();
     for (std::uint64_t k = 0; k < n; ++k) {
-      const double v = data.value(prop.value_type);
-      if (keep) polygon.push_back(static_cast<std::int64_t>(v));
+      if (keep)
+        polygon.push_back(data.index(prop.value_type));
+      else
+        (void)data.value(prop.value_type);
     }
   }
   data.end();

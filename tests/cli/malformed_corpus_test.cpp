@@ -279,6 +279,14 @@ TEST_F(MalformedCorpus, PlyWhoseHeaderLies) {
             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
             "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
             "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n"));
+  // Ascii face indices that are no vertex number: one past the int64 range (a fuzz finding:
+  // the cast to an integer was undefined), and a fraction.
+  const std::string face_head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+      "end_header\n0 0 0\n1 0 0\n0 1 0\n";
+  expect_rejected(write("huge_face_index.ply", face_head + "3 0 " + std::string(100, '5') + " 1\n"));
+  expect_rejected(write("fraction_face_index.ply", face_head + "3 0 1.5 2\n"));
   std::string list_lie =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
       "property float y\nproperty float z\nelement face 1\n"
