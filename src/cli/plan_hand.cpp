@@ -298,6 +298,8 @@ json plan_json(const PlanHandArgs& a, const Input& in, const robot::HandPlan& p,
                     {"counter_overlapping_pairs", c.counter_overlapping},
                     {"area_m2", c.area_m2},
                     {"area_range_m2", {o.search.cost.min_area_m2, o.search.cost.max_area_m2}},
+                    {"longest_side_m", c.longest_side_m},
+                    {"max_side_m", o.search.cost.max_side_m},
                     {"area_ok", c.area == 0}};
   out["quality"] = {{"force_closure", p.quality.force_closure},
                     {"epsilon", p.quality.epsilon},

@@ -169,6 +169,8 @@ AreaRange fingertip_area_range(const BarrettHandModel& hand, int steps) {
           const double area = 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).norm();
           range.min_m2 = std::min(range.min_m2, area);
           range.max_m2 = std::max(range.max_m2, area);
+          range.max_side_m = std::max({range.max_side_m, (t[0] - t[1]).norm(),
+                                       (t[1] - t[2]).norm(), (t[2] - t[0]).norm()});
         }
       }
     }

@@ -182,7 +182,11 @@ TripletCost triplet_cost(const Triplet& contacts, const FrictionOptions& frictio
   c.area_m2 = 0.5 * (contacts[1].position_m - contacts[0].position_m)
                         .cross(contacts[2].position_m - contacts[0].position_m)
                         .norm();
-  const bool spans = c.area_m2 >= options.min_area_m2 && c.area_m2 <= options.max_area_m2;
+  const geometry::Vec3 &a = contacts[0].position_m, &b = contacts[1].position_m,
+                       &d = contacts[2].position_m;
+  c.longest_side_m = std::max({(b - a).norm(), (d - b).norm(), (a - d).norm()});
+  const bool spans = c.area_m2 >= options.min_area_m2 && c.area_m2 <= options.max_area_m2 &&
+                     c.longest_side_m <= options.max_side_m;
   c.area = spans ? 0.0 : options.area_penalty;
   c.total = options.shape_weight * c.shape + c.area + c.closure;
   return c;

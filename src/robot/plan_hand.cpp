@@ -46,6 +46,7 @@ PlanHandOptions resolved(const PlanHandOptions& options) {
     const AreaRange a = fingertip_area_range(o.hand.hand);
     o.search.cost.min_area_m2 = a.min_m2;
     o.search.cost.max_area_m2 = a.max_m2;
+    o.search.cost.max_side_m = a.max_side_m;
   }
   return o;
 }

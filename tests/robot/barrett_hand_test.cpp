@@ -109,6 +109,14 @@ TEST(BarrettHand, FingertipAreaRange) {
   // The widest triangle is below the one of the fully open hand's reach circle (r < 0.23 m).
   EXPECT_GT(a.max_m2, 0.01);
   EXPECT_LT(a.max_m2, 3 * std::sqrt(3.0) / 4 * 0.23 * 0.23);
+  // The longest fingertip distance: at least that of the open hand at full spread (a grid
+  // point), at most the reach circle's diameter.
+  HandPose open;
+  open.joints.spread_rad = hand.spread_max_rad;
+  const auto t = fingertips(hand, open);
+  EXPECT_GE(a.max_side_m, (t[0] - t[2]).norm());
+  EXPECT_GE(a.max_side_m, (t[0] - t[1]).norm());
+  EXPECT_LT(a.max_side_m, 2 * 0.23);
 }
 
 }  // namespace

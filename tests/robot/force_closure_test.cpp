@@ -134,6 +134,27 @@ TEST(TripletCost, Eq3To6) {
   EXPECT_EQ(c.area, opt.area_penalty);
   c = triplet_cost(good, {.mu = 0}, opt);
   EXPECT_EQ(c.closure, opt.closure_penalty);
+  // The longest side (not in the seed): the equilateral triangle's sides are r sqrt(3).
+  opt.max_area_m2 = 2 * area_m2;
+  const double side_m = 0.03 * std::sqrt(3.0);
+  EXPECT_NEAR(triplet_cost(good, {}, opt).longest_side_m, side_m, 1e-15);
+  opt.max_side_m = 1.01 * side_m;
+  EXPECT_EQ(triplet_cost(good, {}, opt).area, 0.0);
+  opt.max_side_m = 0.99 * side_m;
+  EXPECT_EQ(triplet_cost(good, {}, opt).area, opt.area_penalty);
+}
+
+// Eq. 5 bounds the area only: two contacts a metre apart with the third near their line span
+// a small triangle, which the area window admits; the side bound refuses it.
+TEST(TripletCost, ALongThinTriangleIsOutOfTheHandsSpan) {
+  const Triplet thin = {Contact{{0, 0, 0}, {-1, 0, 0}}, Contact{{1, 0, 0}, {1, 0, 0}},
+                        Contact{{0.5, 0.01, 0}, {0, 1, 0}}};
+  TripletCostOptions opt{.min_area_m2 = 0, .max_area_m2 = 0.0347};
+  const TripletCost c = triplet_cost(thin, {}, opt);
+  EXPECT_NEAR(c.area_m2, 0.005, 1e-12);
+  EXPECT_EQ(c.area, 0.0);
+  opt.max_side_m = 0.3;
+  EXPECT_EQ(triplet_cost(thin, {}, opt).area, opt.area_penalty);
 }
 
 }  // namespace

@@ -74,6 +74,7 @@ TEST(PlanHand, AreaRangeComesFromTheHand) {
   const AreaRange a = fingertip_area_range(o.hand.hand);
   EXPECT_EQ(o.search.cost.min_area_m2, a.min_m2);
   EXPECT_EQ(o.search.cost.max_area_m2, a.max_m2);
+  EXPECT_EQ(o.search.cost.max_side_m, a.max_side_m);
   EXPECT_EQ(o.search.friction.mu, o.friction.mu);
 }
 

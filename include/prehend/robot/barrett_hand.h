@@ -130,9 +130,11 @@ CollisionReport hand_collisions(const BarrettHandModel& hand, const HandGeometry
                                 std::span<const geometry::Vec3> cloud_m, double tolerance_m);
 
 /// Smallest and largest fingertip triangle area (m^2) over a grid of joint configurations whose
-/// fingertips stay at least two link radii apart: a_min and a_max of Eq. 5.
+/// fingertips stay at least two link radii apart: a_min and a_max of Eq. 5; and the longest
+/// distance between two fingertips over the same grid (TripletCostOptions::max_side_m).
 struct AreaRange {
   double min_m2 = 0, max_m2 = 0;
+  double max_side_m = 0;
 };
 AreaRange fingertip_area_range(const BarrettHandModel& hand, int steps = 12);
 

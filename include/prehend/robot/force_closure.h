@@ -42,6 +42,10 @@ struct TripletCostOptions {
   double area_penalty = 1e6;     // B of Eq. 5: cost of a triangle the hand cannot span
   double min_area_m2 = 0.0;      // a_min of Eq. 5: smallest triangle the fingertips span, m^2
   double max_area_m2 = 1e300;  // a_max of Eq. 5: largest (the BH8 values come with the hand model)
+  // Not in the seed: the longest side the fingertips span, m. Eq. 5 bounds the area only, so a
+  // long thin triangle (two contacts a metre apart, the third near their line) passes it; the
+  // hand cannot reach it. Charged B like an area out of range (docs/barrett-hand.md).
+  double max_side_m = 1e300;
   double shape_weight = 0.8;   // w of Eq. 6 (seed: 0.8)
 };
 
@@ -52,6 +56,7 @@ struct TripletCost {
   double total = 0;             // w C + A + FC, Eq. 6
   int counter_overlapping = 0;  // n_co used by Eq. 4
   double area_m2 = 0;           // triangle area
+  double longest_side_m = 0;    // the triangle's longest side
 };
 
 /// Eq. 4 of seed 001: 0 if n_co is 1 or 2, min angle if 0, 2 atan(mu) - max angle if 3 (radians).
