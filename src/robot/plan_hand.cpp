@@ -51,14 +51,35 @@ PlanHandOptions resolved(const PlanHandOptions& options) {
   return o;
 }
 
+namespace {
+
+// The closed hand's four checks, each requiring the ones before: the palm clear of the cloud,
+// the hand above the table (within the tolerance), three fingers touching, the closed contacts
+// in force closure (the last is close_and_check's success and the plan's closed_success).
+struct ClosedChecks {
+  bool palm_clear = false, above_table = false, three_touching = false, force_closure = false;
+};
+ClosedChecks check_closed(const ClosedHand& closed, const HullQuality& quality, double below_table_m,
+                          double penetration_tolerance_m) {
+  ClosedChecks c;
+  c.palm_clear = closed.palm_clear;
+  c.above_table = c.palm_clear && below_table_m <= penetration_tolerance_m;
+  c.three_touching = c.above_table && closed.fingers_touching == 3;
+  c.force_closure = c.three_touching && quality.force_closure;
+  return c;
+}
+
+}  // namespace
+
 PlanChecks plan_checks(const HandPlan& plan, double penetration_tolerance_m) {
   PlanChecks c;
   c.triplet = plan.search.found();
   c.configured = c.triplet && plan.hand.starts > 0;
-  c.palm_clear = c.configured && plan.closed.palm_clear;
-  c.closed_above_table = c.palm_clear && plan.below_table_m <= penetration_tolerance_m;
-  c.three_fingers_touching = c.closed_above_table && plan.closed.fingers_touching == 3;
-  c.closed_force_closure = c.three_fingers_touching && plan.closed_quality.force_closure;
+  const ClosedChecks k = check_closed(plan.closed, plan.closed_quality, plan.below_table_m, penetration_tolerance_m);
+  c.palm_clear = c.configured && k.palm_clear;
+  c.closed_above_table = c.configured && k.above_table;
+  c.three_fingers_touching = c.configured && k.three_touching;
+  c.closed_force_closure = c.configured && k.force_closure;
   c.passed = c.triplet + c.configured + c.palm_clear + c.closed_above_table + c.three_fingers_touching +
              c.closed_force_closure;
   return c;
@@ -106,8 +127,7 @@ ClosedGrasp close_and_check(const HandPose& pose, std::span<const Vec3> cloud_m,
                                     {.cone_edges = o.cone_edges, .centroid_m = ref.centre_m, .torque_length_m = ref.radius_m});
   }
   g.below_table_m = hand_below_table_m(o.hand.hand, g.closed.pose, o.table);
-  g.success = g.closed.palm_clear && g.closed.fingers_touching == 3 && g.quality.force_closure &&
-              g.below_table_m <= o.hand.penetration_tolerance_m;
+  g.success = check_closed(g.closed, g.quality, g.below_table_m, o.hand.penetration_tolerance_m).force_closure;
   return g;
 }
 
