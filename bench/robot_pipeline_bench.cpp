@@ -129,13 +129,9 @@ Front front_end(const Scene& s, geometry::Random& rng) {
   const geometry::PointCloud g = recognize::graspable_points(r, cloud);
   std::vector<robot::Contact> visible;
   for (std::size_t i = 0; i < g.size(); ++i) visible.push_back({g.points[i], g.normals[i]});
-  robot::MirrorCompletionOptions mo;
-  mo.up = s.table.up;  // as plan-hand completes it: the mirror plane perpendicular to the table
-  robot::MirrorCompletion c = robot::mirror_complete(visible, cloud.points, s.view_axis, mo);
-  // Issue 16 (session 9): the occlusion shadow, as plan-hand adds it (--shadow-depth 0.04).
-  const robot::OcclusionShadow shadow = robot::occlusion_shadow(cloud.points, s.eye, visible, s.table);
-  c.cloud.insert(c.cloud.end(), shadow.points.begin(), shadow.points.end());
-  return {std::move(c.graspable), std::move(c.cloud), r.category};
+  // plan-hand's completion stage: the occlusion shadow (--shadow-depth 0.04) and the mirror.
+  robot::ScanCompletion c = robot::complete_scan(visible, cloud.points, s.eye, s.view_axis, s.table);
+  return {std::move(c.mirror.graspable), std::move(c.mirror.cloud), r.category};
 }
 
 void BM_PipelineBeforePhysics(benchmark::State& state) {

@@ -115,16 +115,13 @@ void complete_back(const PlanHandArgs& a, const geometry::Vec3& view_axis, Input
                          {"why", a.complete == "none" ? "--complete none" : "no camera: the cloud was read from a file"}});
     return;
   }
-  robot::MirrorCompletionOptions mo;
-  mo.up = in.table.up;  // the mirror plane stands perpendicular to the table too
   robot::ShadowOptions so;
   so.depth_m = a.shadow_depth_m;
-  const robot::OcclusionShadow shadow =
-      a.shadow_depth_m > 0 ? robot::occlusion_shadow(in.cloud, in.eye, in.graspable, in.table, so) : robot::OcclusionShadow{};
-  robot::MirrorCompletion c = robot::mirror_complete(in.graspable, in.cloud, view_axis, mo);
-  in.graspable = std::move(c.graspable);
-  in.cloud = std::move(c.cloud);
-  in.cloud.insert(in.cloud.end(), shadow.points.begin(), shadow.points.end());
+  robot::ScanCompletion done = robot::complete_scan(in.graspable, in.cloud, in.eye, view_axis, in.table, so);
+  const robot::MirrorCompletion& c = done.mirror;
+  const robot::OcclusionShadow& shadow = done.shadow;
+  in.graspable = std::move(done.mirror.graspable);
+  in.cloud = std::move(done.mirror.cloud);
   in.stages.push_back({{"stage", "complete"}, {"ok", true}, {"seconds", since(t)}, {"method", "mirror"},
                        {"heuristic", "the hidden back assumed to mirror the visible side about the plane "
                                      "perpendicular to the table and to the view's horizontal part, at the "

@@ -130,4 +130,16 @@ OcclusionShadow occlusion_shadow(std::span<const Vec3> visible, const Vec3& eye_
   return out;
 }
 
+ScanCompletion complete_scan(std::span<const Contact> graspable, std::span<const Vec3> cloud,
+                             const Vec3& eye_m, const Vec3& view_axis, const SupportPlane& table,
+                             const ShadowOptions& shadow) {
+  ScanCompletion c;
+  if (shadow.depth_m > 0) c.shadow = occlusion_shadow(cloud, eye_m, graspable, table, shadow);
+  MirrorCompletionOptions mo;
+  mo.up = table.up;  // the mirror plane stands perpendicular to the table too
+  c.mirror = mirror_complete(graspable, cloud, view_axis, mo);
+  c.mirror.cloud.insert(c.mirror.cloud.end(), c.shadow.points.begin(), c.shadow.points.end());
+  return c;
+}
+
 }  // namespace prehend::robot

@@ -85,4 +85,17 @@ OcclusionShadow occlusion_shadow(std::span<const geometry::Vec3> visible, const 
                                  std::span<const Contact> graspable, const SupportPlane& table,
                                  const ShadowOptions& options = {});
 
+/// plan-hand's completion stage on a depth scan (issue 16), in one place for the command and the
+/// bench: the occlusion shadow of the seen points off the graspable part (skipped when
+/// shadow.depth_m is 0), then the mirror completion of the graspable points with its plane
+/// perpendicular to `table`. `mirror.cloud` is the seen cloud, the mirrored points, then the
+/// shadow's points: the cloud the hand must clear.
+struct ScanCompletion {
+  MirrorCompletion mirror;
+  OcclusionShadow shadow;
+};
+ScanCompletion complete_scan(std::span<const Contact> graspable, std::span<const geometry::Vec3> cloud,
+                             const geometry::Vec3& eye_m, const geometry::Vec3& view_axis,
+                             const SupportPlane& table, const ShadowOptions& shadow = {});
+
 }  // namespace prehend::robot
