@@ -120,20 +120,20 @@ void complete_back(const PlanHandArgs& a, const geometry::Vec3& view_axis, Input
   robot::ScanCompletion done = robot::complete_scan(in.graspable, in.cloud, in.eye, view_axis, in.table, so);
   const robot::MirrorCompletion& c = done.mirror;
   const robot::OcclusionShadow& shadow = done.shadow;
-  in.graspable = std::move(done.mirror.graspable);
-  in.cloud = std::move(done.mirror.cloud);
   in.stages.push_back({{"stage", "complete"}, {"ok", true}, {"seconds", since(t)}, {"method", "mirror"},
                        {"heuristic", "the hidden back assumed to mirror the visible side about the plane "
                                      "perpendicular to the table and to the view's horizontal part, at the "
                                      "far silhouette"},
                        {"mirrored_points", c.mirrored}, {"plane_depth_m", c.plane_depth_m},
                        {"plane_normal", to_json(c.axis)},
-                       {"graspable_points", in.graspable.size()},
+                       {"graspable_points", c.graspable.size()},
                        {"shadow", {{"heuristic", "the space behind each seen point not on the graspable part, along "
                                                  "its camera ray, taken as occupied for depth_m (never below the table); "
                                                  "added to the cloud the hand must clear"},
                                    {"depth_m", a.shadow_depth_m}, {"voxel_m", so.voxel_m},
                                    {"casting_points", shadow.casting}, {"points", shadow.points.size()}}}});
+  in.graspable = std::move(done.mirror.graspable);
+  in.cloud = std::move(done.mirror.cloud);
 }
 
 // Seed 001's front end: the mesh seen by a virtual Kinect-like depth camera (partial, noisy),
